@@ -1,0 +1,45 @@
+# mpmcd: implicit Material Point Method with nodal Contact Dynamics on deal.II.
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4.0 QUIET
+  HINTS ${deal.II_DIR} ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+if(NOT ${deal.II_FOUND})
+  message(FATAL_ERROR "\n*** mpmcd needs deal.II 9.4 (Debian 12: libdeal.ii-dev). "
+    "Run scripts/setup, or pass -DDEAL_II_DIR=/path/to/deal.II. ***\n")
+endif()
+
+foreach(_feature MPI P4EST TRILINOS)
+  if(NOT DEAL_II_WITH_${_feature})
+    message(FATAL_ERROR "\n*** mpmcd needs deal.II configured with "
+      "DEAL_II_WITH_${_feature}=ON; the deal.II found at ${DEAL_II_PATH} "
+      "has it OFF. ***\n")
+  endif()
+endforeach()
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Release or Debug" FORCE)
+endif()
+
+deal_ii_initialize_cached_variables()
+project(mpmcd CXX)
+
+file(GLOB_RECURSE MPMCD_SOURCES "${CMAKE_SOURCE_DIR}/source/*.cc")
+list(REMOVE_ITEM MPMCD_SOURCES "${CMAKE_SOURCE_DIR}/source/main.cc")
+
+add_library(mpmcd_library SHARED ${MPMCD_SOURCES})
+set_target_properties(mpmcd_library PROPERTIES OUTPUT_NAME mpmcd)
+target_include_directories(mpmcd_library PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_compile_options(mpmcd_library PRIVATE -Wall -Wextra)
+deal_ii_setup_target(mpmcd_library)
+
+add_executable(mpmcd ${CMAKE_SOURCE_DIR}/source/main.cc)
+target_compile_options(mpmcd PRIVATE -Wall -Wextra)
+deal_ii_setup_target(mpmcd)
+target_link_libraries(mpmcd mpmcd_library)
+
+# The test suite, in deal.II's style: tests/<category>/<name>.cc or .prm with
+# a <name>.output (and .mpirun=2.output variants), compared by numdiff.
+enable_testing()
+set(TEST_LIBRARIES mpmcd_library)
+set(TEST_TARGET mpmcd)
+add_subdirectory(tests)

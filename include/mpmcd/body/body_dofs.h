@@ -1,0 +1,95 @@
+#ifndef mpmcd_body_body_dofs_h
+#define mpmcd_body_body_dofs_h
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
+#include <mpmcd/grid/background_grid.h>
+
+#include <vector>
+
+namespace mpmcd
+{
+  /**
+   * The nodal degrees of freedom of one body: a compact numbering of the
+   * nodes of the cells that the body's points occupy (the body's own mesh of
+   * the paper's multi-mesh). Built every step from the body's points, so
+   * that it costs what the body costs, never what the grid costs. Node k of
+   * the body carries the dofs k*dim, ..., k*dim + dim - 1.
+   *
+   * The numbering is the same on every rank: the occupied cells are
+   * gathered from all ranks. Dofs are owned by ranks in contiguous blocks.
+   */
+  template <int dim>
+  class BodyDofs
+  {
+  public:
+    /**
+     * Rebuild from the cells that the body's points occupy, gathered from
+     * all ranks (duplicates allowed).
+     */
+    void
+    reinit(const BackgroundGrid<dim> &         grid,
+           const std::vector<std::uint64_t> &  all_cells,
+           const MPI_Comm                      mpi_communicator);
+
+    /**
+     * Number of nodes of the body.
+     */
+    unsigned int
+    n_nodes() const;
+
+    /**
+     * Number of dofs of the body.
+     */
+    unsigned int
+    n_dofs() const;
+
+    /**
+     * Number of occupied cells.
+     */
+    unsigned int
+    n_cells() const;
+
+    /**
+     * Compact index of a global node, or numbers::invalid_unsigned_int if
+     * the body has no mass there.
+     */
+    unsigned int
+    node(const NodeIndex global_node) const;
+
+    /**
+     * Global node of compact node @p k.
+     */
+    NodeIndex
+    global_node(const unsigned int k) const;
+
+    /**
+     * The occupied cells (lexicographic grid indices, sorted).
+     */
+    const std::vector<std::uint64_t> &
+    cells() const;
+
+    /**
+     * The dofs owned by this rank.
+     */
+    const IndexSet &
+    locally_owned_dofs() const;
+
+    /**
+     * The coupling of the dofs through the occupied cells.
+     */
+    void
+    make_sparsity_pattern(const BackgroundGrid<dim> &grid,
+                          DynamicSparsityPattern &   dsp) const;
+
+  private:
+    std::vector<std::uint64_t> occupied_cells;
+    std::vector<NodeIndex>     nodes;
+    IndexSet                   owned;
+  };
+} // namespace mpmcd
+
+#endif

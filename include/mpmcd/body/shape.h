@@ -1,0 +1,160 @@
+#ifndef mpmcd_body_shape_h
+#define mpmcd_body_shape_h
+
+#include <deal.II/base/point.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mpmcd
+{
+  using namespace dealii;
+
+  /**
+   * The initial shape of a body: what is inside, its bounding box, and its
+   * outline as a closed polyline.
+   */
+  template <int dim>
+  class Shape
+  {
+  public:
+    /**
+     * Destructor.
+     */
+    virtual ~Shape() = default;
+
+    /**
+     * Whether @p p lies inside (or on) the shape.
+     */
+    virtual bool
+    contains(const Point<dim> &p) const = 0;
+
+    /**
+     * Lower corner of the bounding box.
+     */
+    virtual Point<dim>
+    bounding_box_lower() const = 0;
+
+    /**
+     * Upper corner of the bounding box.
+     */
+    virtual Point<dim>
+    bounding_box_upper() const = 0;
+
+    /**
+     * Area of the shape (volume in 3D).
+     */
+    virtual double
+    measure() const = 0;
+
+    /**
+     * Points on the outline, in counter-clockwise order, no two farther
+     * apart than @p spacing (2D only).
+     */
+    virtual std::vector<Point<dim>>
+    outline(const double spacing) const = 0;
+  };
+
+
+
+  /**
+   * A disk (a ball in 3D).
+   */
+  template <int dim>
+  class Disk : public Shape<dim>
+  {
+  public:
+    /**
+     * Constructor.
+     */
+    Disk(const Point<dim> &center, const double radius);
+
+    bool
+    contains(const Point<dim> &p) const override;
+
+    Point<dim>
+    bounding_box_lower() const override;
+
+    Point<dim>
+    bounding_box_upper() const override;
+
+    double
+    measure() const override;
+
+    std::vector<Point<dim>>
+    outline(const double spacing) const override;
+
+  private:
+    const Point<dim> center;
+    const double     radius;
+  };
+
+
+
+  /**
+   * An axis-parallel rectangle (a box in 3D).
+   */
+  template <int dim>
+  class Rectangle : public Shape<dim>
+  {
+  public:
+    /**
+     * Constructor.
+     */
+    Rectangle(const Point<dim> &lower, const Point<dim> &upper);
+
+    bool
+    contains(const Point<dim> &p) const override;
+
+    Point<dim>
+    bounding_box_lower() const override;
+
+    Point<dim>
+    bounding_box_upper() const override;
+
+    double
+    measure() const override;
+
+    std::vector<Point<dim>>
+    outline(const double spacing) const override;
+
+  private:
+    const Point<dim> lower;
+    const Point<dim> upper;
+  };
+
+
+
+  /**
+   * One material point as seeded: where it is and the part of the shape it
+   * stands for.
+   */
+  template <int dim>
+  struct SeedPoint
+  {
+    /** Centroid of the part of the shape inside the point's sub-cell. */
+    Point<dim> location;
+    /** Area (volume) of the part of the shape inside the sub-cell. */
+    double volume;
+  };
+
+
+
+  /**
+   * Seed material points over @p shape: each cell of size @p h of the grid
+   * whose lower corner is @p grid_lower is split into
+   * @p points_per_direction^dim sub-cells, and every sub-cell that the shape
+   * covers by more than a thousandth gets a point at the centroid of the
+   * covered part, carrying its area. The areas are measured by sampling each
+   * cut sub-cell with a 16^dim grid of sub-points.
+   */
+  template <int dim>
+  std::vector<SeedPoint<dim>>
+  seed_points(const Shape<dim> & shape,
+              const Point<dim> & grid_lower,
+              const double       h,
+              const unsigned int points_per_direction);
+} // namespace mpmcd
+
+#endif

@@ -1,0 +1,178 @@
+#ifndef mpmcd_scene_parameters_h
+#define mpmcd_scene_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <mpmcd/material/material.h>
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mpmcd
+{
+  using namespace dealii;
+
+  /**
+   * A rigid wall: a plane through @p point with unit @p normal pointing to
+   * the side where the bodies are, moving with a prescribed velocity.
+   */
+  template <int dim>
+  struct WallParameters
+  {
+    /** The wall's name, used in the statistics columns. */
+    std::string name;
+    /** A point on the plane at t = 0. */
+    Point<dim> point;
+    /** Unit normal, pointing into the half-space of the bodies. */
+    Tensor<1, dim> normal;
+    /** Prescribed velocity. */
+    Tensor<1, dim> velocity;
+    /** Coulomb friction coefficient between the wall and the bodies. */
+    double friction;
+  };
+
+
+
+  /**
+   * One soft body: its initial shape, motion, density, seeding and
+   * material.
+   */
+  template <int dim>
+  struct BodyParameters
+  {
+    /** "disk" or "rectangle". */
+    std::string shape;
+    /** Centre of a disk. */
+    Point<dim> center;
+    /** Radius of a disk. */
+    double radius;
+    /** Lower corner of a rectangle. */
+    Point<dim> lower;
+    /** Upper corner of a rectangle. */
+    Point<dim> upper;
+    /** Initial velocity. */
+    Tensor<1, dim> velocity;
+    /** Mass density. */
+    double density;
+    /** Material points per cell and direction. */
+    unsigned int points_per_direction;
+    /** Name of the constitutive law. */
+    std::string material_name;
+    /** The constitutive law, parsed. */
+    std::shared_ptr<const Material<dim>> material;
+  };
+
+
+
+  /**
+   * Every run-time parameter of a scene. The `.prm` file is read in two
+   * passes: the first finds the number of bodies and the names of the
+   * walls, which decide what the second pass declares.
+   */
+  template <int dim>
+  struct Parameters
+  {
+    /**
+     * Declare all parameters for @p n_bodies bodies and the walls named
+     * @p wall_names.
+     */
+    static void
+    declare_parameters(ParameterHandler &              prm,
+                       const unsigned int              n_bodies,
+                       const std::vector<std::string> &wall_names);
+
+    /**
+     * Read all values from @p prm and check the rules that a Pattern cannot
+     * express; a violated rule throws with a message naming the parameter.
+     */
+    void
+    parse_parameters(ParameterHandler &prm);
+
+    /** End time. */
+    double end_time;
+    /** Time step. */
+    double time_step;
+
+    /** Cell size h. */
+    double cell_size;
+    /** Lower corner of the grid. */
+    Point<dim> grid_lower;
+    /** Upper corner of the grid. */
+    Point<dim> grid_upper;
+
+    /** eps1 of criterion C1. */
+    double displacement_tolerance;
+    /** eps2 of criterion C2. */
+    double energy_tolerance;
+    /** Newton iterations before a step fails. */
+    unsigned int max_newton_iterations;
+    /** "direct" (Amesos KLU) or "cg-amg". */
+    std::string linear_solver;
+    /** Relative tolerance of the iterative linear solver. */
+    double linear_tolerance;
+
+    /** Max-norm tolerance of the contact Gauss-Seidel. */
+    double contact_tolerance;
+    /** Gauss-Seidel sweeps before the contact solve gives up. */
+    unsigned int max_contact_sweeps;
+    /** "clipped", "full" or "displacement". */
+    std::string gap_rule;
+    /** Gaps below this many cell sizes make a candidate contact. */
+    double activation_distance;
+
+    /** Gravitational acceleration. */
+    Tensor<1, dim> gravity;
+
+    /** The bodies. */
+    std::vector<BodyParameters<dim>> bodies;
+    /** The walls. */
+    std::vector<WallParameters<dim>> walls;
+
+    /** Output directory. */
+    std::string output_directory;
+    /** Steps between field outputs; 0 for none. */
+    unsigned int output_interval;
+    /** Whether to print a progress line. */
+    bool progress;
+    /** Whether to print the timer summary. */
+    bool timer_summary;
+  };
+
+
+
+  /**
+   * Read @p filename into @p prm (declared for the scene's bodies and
+   * walls), apply the `--set Section/Name=value` overrides, and parse
+   * everything into @p parameters. Every user error throws an exception
+   * whose message names the file or parameter and the rule broken.
+   */
+  template <int dim>
+  void
+  read_parameters(
+    const std::string &                                     filename,
+    const std::vector<std::pair<std::string, std::string>> &overrides,
+    ParameterHandler &                                      prm,
+    Parameters<dim> &                                       parameters);
+
+  /**
+   * Set the entry at @p path ("Section/Subsection/Name") of @p prm to
+   * @p value, checking it against its pattern.
+   */
+  void
+  set_parameter(ParameterHandler & prm,
+                const std::string &path,
+                const std::string &value);
+
+  /**
+   * The part of a deal.II exception's text that says what went wrong
+   * (without the source location and stack trace).
+   */
+  std::string
+  error_message(const std::exception &e);
+} // namespace mpmcd
+
+#endif

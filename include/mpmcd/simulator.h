@@ -1,0 +1,415 @@
+#ifndef mpmcd_simulator_h
+#define mpmcd_simulator_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/lac/vector.h>
+
+#include <deal.II/particles/particle_handler.h>
+
+#include <mpmcd/body/body_dofs.h>
+#include <mpmcd/body/point_properties.h>
+#include <mpmcd/contact/contact_solver.h>
+#include <mpmcd/contact/outline.h>
+#include <mpmcd/grid/background_grid.h>
+#include <mpmcd/output/statistics.h>
+#include <mpmcd/scene/parameters.h>
+#include <mpmcd/time_integration/newton_monitor.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <tuple>
+#include <vector>
+
+namespace mpmcd
+{
+  using namespace dealii;
+
+  /**
+   * One contact point of a step: a place on the common grid where body a
+   * touches body b or a wall, with the contact frame (the normal points
+   * from b into a) and the interpolation of each body's nodal field to it.
+   */
+  template <int dim>
+  struct ContactPoint
+  {
+    /** The body on the side the normal points into. */
+    unsigned int body_a;
+    /** The other body, or numbers::invalid_unsigned_int for a wall. */
+    unsigned int body_b;
+    /** The wall, or numbers::invalid_unsigned_int for two bodies. */
+    unsigned int wall;
+    /** Where the contact is. */
+    Point<dim> location;
+    /** Unit normal, from b into a. */
+    Tensor<1, dim> normal;
+    /** Unit tangent: the normal turned by +90 degrees. */
+    Tensor<1, dim> tangent;
+    /** Geometric gap between the outlines along the normal. */
+    double gap;
+    /** Coulomb coefficient of the pair. */
+    double friction;
+    /** Compact nodes of body a and their interpolation weights. */
+    std::vector<std::pair<unsigned int, double>> nodes_a;
+    /** Compact nodes of body b and their weights (empty for a wall). */
+    std::vector<std::pair<unsigned int, double>> nodes_b;
+    /** A key that identifies the contact across steps (warm start). */
+    std::tuple<unsigned int, unsigned int, NodeIndex> key;
+  };
+
+
+
+  /**
+   * The nodal field of one body on its own cells (one mesh of the
+   * multi-mesh) and its linear system.
+   */
+  template <int dim>
+  struct BodyField
+  {
+    /** The body's compact node numbering. */
+    BodyDofs<dim> dofs;
+    /** Lumped nodal mass, per dof (the same for each component). */
+    Vector<double> mass;
+    /** Nodal velocity at the start of the step. */
+    Vector<double> velocity;
+    /** Nodal acceleration at the start of the step. */
+    Vector<double> acceleration;
+    /** External (body) force. */
+    Vector<double> external_force;
+    /** Displacement over the step, the Newton unknown. */
+    Vector<double> displacement;
+    /** Residual without contact forces at the current iterate. */
+    Vector<double> residual;
+    /** Nodal contact force at the current iterate. */
+    Vector<double> contact_force;
+    /** Tangent K = K_material + 4/dt^2 M. */
+    TrilinosWrappers::SparseMatrix matrix;
+    /** Solver control of the linear solver. */
+    std::unique_ptr<SolverControl> control;
+    /** Factorisation of the tangent (direct solver). */
+    std::unique_ptr<TrilinosWrappers::SolverDirect> direct;
+    /** AMG preconditioner (iterative solver). */
+    std::unique_ptr<TrilinosWrappers::PreconditionAMG> amg;
+    /** Whether the current matrix has been factorised. */
+    bool factorised = false;
+  };
+
+
+
+  /**
+   * Per-step scratch data of one material point: its cell, nodes and shape
+   * functions, stored in a vector indexed by get_local_index().
+   */
+  template <int dim>
+  struct PointCache
+  {
+    /** The body. */
+    unsigned int body;
+    /** Compact node indices of the cell's nodes in the body's field. */
+    std::array<unsigned int, BackgroundGrid<dim>::nodes_per_cell> nodes;
+    /** Shape values. */
+    std::array<double, BackgroundGrid<dim>::nodes_per_cell> values;
+    /** Shape gradients. */
+    std::array<Tensor<1, dim>, BackgroundGrid<dim>::nodes_per_cell> gradients;
+    /** Trial stress of the current Newton iterate. */
+    SymmetricTensor<2, dim> trial_stress;
+    /** Displacement gradient of the current Newton iterate. */
+    Tensor<2, dim> displacement_gradient;
+  };
+
+
+
+  /**
+   * The simulator: one scene, run step by step. Its functions are grouped
+   * by the phase of the step they belong to.
+   */
+  template <int dim>
+  class Simulator
+  {
+  public:
+    /**
+     * Set up a scene from parsed parameters; @p prm is the handler they
+     * came from (written to parameters.prm). Throws on an impossible scene
+     * before anything is written.
+     */
+    Simulator(const Parameters<dim> &parameters,
+              const ParameterHandler &prm,
+              const MPI_Comm          mpi_communicator);
+
+    /**
+     * Run to the end time.
+     */
+    void
+    run();
+
+    /**
+     * Run @p n_steps steps (or to the end time), for tests. Output files
+     * are written as in run().
+     */
+    void
+    run_steps(const unsigned int n_steps);
+
+    /**
+     * The statistics collected so far.
+     */
+    const Statistics &
+    get_statistics() const;
+
+    /**
+     * The particle handler (for tests).
+     */
+    const Particles::ParticleHandler<dim> &
+    get_particle_handler() const;
+
+    /**
+     * The background grid (for tests).
+     */
+    const BackgroundGrid<dim> &
+    get_grid() const;
+
+    /**
+     * Number of bodies.
+     */
+    unsigned int
+    n_bodies() const;
+
+    /**
+     * The nodal field of body @p b of the current step (for tests).
+     */
+    const BodyField<dim> &
+    get_body_field(const unsigned int b) const;
+
+    /**
+     * The contacts of the current step (for tests).
+     */
+    const std::vector<ContactPoint<dim>> &
+    get_contacts() const;
+
+    /**
+     * Contact forces (normal, tangential per contact) of the current step.
+     */
+    const Vector<double> &
+    get_contact_forces() const;
+
+    /**
+     * The contact problem of the last Newton iteration (for tests).
+     */
+    const ContactProblem &
+    get_contact_problem() const;
+
+    /**
+     * Apply nodal forces @p f (one vector per body) to the bodies' tangents
+     * and return the resulting end-of-step velocity changes (2/dt) K^{-1} f,
+     * for tests of the contact compliance. Uses the current factorisations.
+     */
+    std::vector<Vector<double>>
+    velocity_response(const std::vector<Vector<double>> &f);
+
+    // ---------------------------------------------------------------------
+    /** @name Setup, once per run */
+    /** @{ */
+  private:
+    /**
+     * Seed each body's material points and outline.
+     */
+    void
+    seed_bodies();
+
+    /**
+     * Check that the scene is possible: bodies inside the grid, no body
+     * overlapping a wall.
+     */
+    void
+    validate_scene() const;
+
+    /**
+     * Create the output directory (checking that it is writable) and write
+     * parameters.prm.
+     */
+    void
+    prepare_output();
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Phase 1-3 of a step: the bodies' own meshes and the transfer
+     * of the points to the grid */
+    /** @{ */
+
+    /**
+     * Rebuild every body's compact node numbering from its points.
+     */
+    void
+    setup_body_dofs();
+
+    /**
+     * Shape values and gradients at the points, once per step.
+     */
+    void
+    compute_point_cache();
+
+    /**
+     * Nodal mass, velocity, acceleration and body force from the points.
+     */
+    void
+    particles_to_grid();
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Phase 4: contact detection */
+    /** @{ */
+
+    /**
+     * Find the candidate contacts of the step: where a body's support meets
+     * a wall, with normals and gaps from the outlines.
+     */
+    void
+    find_contacts();
+
+    /**
+     * Contacts between body @p b and wall @p w.
+     */
+    void
+    find_wall_contacts(const unsigned int b, const unsigned int w);
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Phase 5: the implicit solve */
+    /** @{ */
+
+    /**
+     * Newton iterations with the contact problem; throws with the residual
+     * history if they do not converge.
+     */
+    void
+    solve_time_step();
+
+    /**
+     * Trial stresses at the current iterate and the residual without
+     * contact, R = f_ext + f_int - M a(u).
+     */
+    void
+    assemble_residual();
+
+    /**
+     * The tangent of every body, and its factorisation.
+     */
+    void
+    assemble_and_factorise_tangent();
+
+    /**
+     * Solve K x = f for body @p b (f, x replicated on all ranks).
+     */
+    void
+    solve_linear(const unsigned int    b,
+                 const Vector<double> &f,
+                 Vector<double> &      x);
+
+    /**
+     * The compliance G = (2/dt) H K^{-1} H^T of the contacts.
+     */
+    void
+    assemble_contact_compliance();
+
+    /**
+     * Nodal forces of the contact forces @p forces on body @p b.
+     */
+    void
+    contact_nodal_forces(const unsigned int    b,
+                         const Vector<double> &forces,
+                         Vector<double> &      nodal) const;
+
+    /**
+     * Relative velocities in the contact frames of the nodal velocities
+     * @p v (one vector per body); walls move with their velocity.
+     */
+    Vector<double>
+    relative_velocities(const std::vector<Vector<double>> &v) const;
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Phase 6: back to the points */
+    /** @{ */
+
+    /**
+     * Update the points from the converged step and move the outlines.
+     */
+    void
+    grid_to_particles();
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Phase 7: measurements and output */
+    /** @{ */
+
+    /**
+     * Append the step's row to the statistics.
+     */
+    void
+    record_statistics();
+
+    /**
+     * Write the ParaView files of the current state.
+     */
+    void
+    write_fields();
+
+    /**
+     * The one-line progress report.
+     */
+    void
+    report_progress(const bool final);
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name State */
+    /** @{ */
+    const Parameters<dim> &parameters;
+    const ParameterHandler &prm;
+    MPI_Comm                mpi_communicator;
+    ConditionalOStream      pcout;
+    ConditionalOStream      timer_stream;
+    mutable TimerOutput     timer;
+
+    BackgroundGrid<dim>             grid;
+    Particles::ParticleHandler<dim> particle_handler;
+    std::vector<Outline<dim>>       outlines;
+    std::vector<double>             body_initial_mass;
+    types::particle_index           n_initial_particles;
+
+    std::vector<BodyField<dim>> fields;
+    std::vector<PointCache<dim>> cache;
+
+    std::vector<ContactPoint<dim>> contacts;
+    ContactProblem                 contact_problem;
+    Vector<double>                 contact_forces;
+    std::vector<std::vector<double>> contact_columns;
+    std::map<std::tuple<unsigned int, unsigned int, NodeIndex>,
+             std::pair<double, double>>
+      previous_forces;
+
+    double       time;
+    double       dt;
+    unsigned int step;
+    unsigned int newton_iterations;
+    unsigned int contact_sweeps;
+    unsigned int output_index;
+    NewtonMonitor monitor;
+    Statistics    statistics;
+    std::vector<std::pair<double, std::string>> particle_records;
+    std::vector<std::pair<double, std::string>> grid_records;
+    std::vector<std::pair<double, std::string>> outline_records;
+    std::chrono::steady_clock::time_point start_wall_time;
+    std::chrono::steady_clock::time_point last_progress;
+    /** @} */
+  };
+} // namespace mpmcd
+
+#endif

@@ -1,0 +1,141 @@
+#include <deal.II/base/mpi.h>
+
+#include <mpmcd/body/body_dofs.h>
+
+#include <algorithm>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  BodyDofs<dim>::reinit(const BackgroundGrid<dim> &        grid,
+                        const std::vector<std::uint64_t> &all_cells,
+                        const MPI_Comm                    mpi_communicator)
+  {
+    occupied_cells = all_cells;
+    std::sort(occupied_cells.begin(), occupied_cells.end());
+    occupied_cells.erase(std::unique(occupied_cells.begin(),
+                                     occupied_cells.end()),
+                         occupied_cells.end());
+
+    nodes.clear();
+    nodes.reserve(occupied_cells.size() * 2);
+    for (const auto c : occupied_cells)
+      {
+        const auto coordinates = grid.cell_coordinates(c);
+        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+          nodes.push_back(grid.node_index(coordinates, v));
+      }
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int n    = n_nodes();
+    owned.clear();
+    owned.set_size(n_dofs());
+    const unsigned int first = static_cast<unsigned int>(
+      static_cast<std::uint64_t>(n) * rank / n_ranks);
+    const unsigned int last = static_cast<unsigned int>(
+      static_cast<std::uint64_t>(n) * (rank + 1) / n_ranks);
+    owned.add_range(first * dim, last * dim);
+    owned.compress();
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  BodyDofs<dim>::n_nodes() const
+  {
+    return nodes.size();
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  BodyDofs<dim>::n_dofs() const
+  {
+    return nodes.size() * dim;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  BodyDofs<dim>::n_cells() const
+  {
+    return occupied_cells.size();
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  BodyDofs<dim>::node(const NodeIndex global_node) const
+  {
+    const auto it = std::lower_bound(nodes.begin(), nodes.end(), global_node);
+    if (it == nodes.end() || *it != global_node)
+      return numbers::invalid_unsigned_int;
+    return it - nodes.begin();
+  }
+
+
+
+  template <int dim>
+  NodeIndex
+  BodyDofs<dim>::global_node(const unsigned int k) const
+  {
+    return nodes[k];
+  }
+
+
+
+  template <int dim>
+  const std::vector<std::uint64_t> &
+  BodyDofs<dim>::cells() const
+  {
+    return occupied_cells;
+  }
+
+
+
+  template <int dim>
+  const IndexSet &
+  BodyDofs<dim>::locally_owned_dofs() const
+  {
+    return owned;
+  }
+
+
+
+  template <int dim>
+  void
+  BodyDofs<dim>::make_sparsity_pattern(const BackgroundGrid<dim> &grid,
+                                       DynamicSparsityPattern &   dsp) const
+  {
+    dsp.reinit(n_dofs(), n_dofs(), owned);
+    constexpr unsigned int nc = BackgroundGrid<dim>::nodes_per_cell;
+    std::vector<types::global_dof_index> dofs(nc * dim);
+    for (const auto c : occupied_cells)
+      {
+        const auto coordinates = grid.cell_coordinates(c);
+        for (unsigned int v = 0; v < nc; ++v)
+          {
+            const unsigned int k = node(grid.node_index(coordinates, v));
+            for (unsigned int d = 0; d < dim; ++d)
+              dofs[v * dim + d] = k * dim + d;
+          }
+        for (const auto i : dofs)
+          if (owned.is_element(i))
+            dsp.add_entries(i, dofs.begin(), dofs.end());
+      }
+  }
+
+
+
+  template class BodyDofs<2>;
+  template class BodyDofs<3>;
+} // namespace mpmcd

@@ -1,0 +1,118 @@
+#include <deal.II/base/exceptions.h>
+
+#include <mpmcd/contact/outline.h>
+
+#include <cmath>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  Outline<dim>::reinit(const std::vector<Point<dim>> &p)
+  {
+    points = p;
+  }
+
+
+
+  template <int dim>
+  const std::vector<Point<dim>> &
+  Outline<dim>::markers() const
+  {
+    return points;
+  }
+
+
+
+  template <int dim>
+  std::vector<Point<dim>> &
+  Outline<dim>::markers()
+  {
+    return points;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  Outline<dim>::n_markers() const
+  {
+    return points.size();
+  }
+
+
+
+  template <int dim>
+  void
+  Outline<dim>::refine(const double max_spacing)
+  {
+    if (points.size() < 2)
+      return;
+    std::vector<Point<dim>> refined;
+    refined.reserve(points.size());
+    for (unsigned int i = 0; i < points.size(); ++i)
+      {
+        const Point<dim> &a = points[i];
+        const Point<dim> &b = points[(i + 1) % points.size()];
+        refined.push_back(a);
+        const unsigned int n =
+          static_cast<unsigned int>(std::ceil(a.distance(b) / max_spacing));
+        for (unsigned int k = 1; k < n; ++k)
+          refined.push_back(a + (b - a) * (double(k) / n));
+      }
+    points.swap(refined);
+  }
+
+
+
+  template <int dim>
+  double
+  Outline<dim>::nearest_crossing(const Point<dim> &    origin,
+                                 const Tensor<1, dim> &direction) const
+  {
+    AssertThrow(dim == 2, ExcNotImplemented());
+    double       best = std::numeric_limits<double>::infinity();
+    const auto   cross = [](const Tensor<1, dim> &a, const Tensor<1, dim> &b) {
+      return a[0] * b[1] - a[1] * b[0];
+    };
+    const unsigned int n = points.size();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const Point<dim> &   p     = points[i];
+        const Tensor<1, dim> e     = points[(i + 1) % n] - p;
+        const double         denom = cross(direction, e);
+        if (std::abs(denom) < 1e-300)
+          continue;
+        const Tensor<1, dim> w = p - origin;
+        // origin + t d = p + s e
+        const double t = cross(w, e) / denom;
+        const double s = cross(w, direction) / denom;
+        if (s >= 0 && s < 1 && std::abs(t) < std::abs(best))
+          best = t;
+      }
+    return best;
+  }
+
+
+
+  template <int dim>
+  double
+  Outline<dim>::enclosed_area() const
+  {
+    AssertThrow(dim == 2, ExcNotImplemented());
+    double             area = 0;
+    const unsigned int n    = points.size();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const Point<dim> &a = points[i];
+        const Point<dim> &b = points[(i + 1) % n];
+        area += a[0] * b[1] - a[1] * b[0];
+      }
+    return area / 2;
+  }
+
+
+
+  template class Outline<2>;
+  template class Outline<3>;
+} // namespace mpmcd

@@ -1,0 +1,108 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <mpmcd/scene/parameters.h>
+#include <mpmcd/simulator.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  const char *usage =
+    "Usage: mpmcd FILE.prm [--set Section/Parameter=value]...\n"
+    "       mpmcd --print-parameters [prm|json]\n"
+    "       mpmcd --help\n"
+    "\n"
+    "Runs the scene in FILE.prm: soft bodies on a background grid, implicit\n"
+    "Material Point Method, contact by nodal Contact Dynamics. Output goes\n"
+    "to 'Output/Directory'. --set overrides a value of the file (repeatable),\n"
+    "e.g. --set \"Time/Time step=1e-6\". --print-parameters prints every\n"
+    "parameter with its documentation and default value.\n";
+}
+
+
+
+int
+main(int argc, char *argv[])
+{
+  using namespace mpmcd;
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+
+  try
+    {
+      std::string                                      filename;
+      std::vector<std::pair<std::string, std::string>> overrides;
+      for (int i = 1; i < argc; ++i)
+        {
+          const std::string arg = argv[i];
+          if (arg == "--help" || arg == "-h")
+            {
+              if (root)
+                std::cout << usage;
+              return 0;
+            }
+          else if (arg == "--print-parameters")
+            {
+              const std::string style =
+                (i + 1 < argc && argv[i + 1][0] != '-') ? argv[++i] : "prm";
+              AssertThrow(style == "prm" || style == "json",
+                          dealii::ExcMessage("--print-parameters: unknown "
+                                             "format '" +
+                                             style + "' (use prm or json)."));
+              dealii::ParameterHandler prm;
+              Parameters<2>::declare_parameters(prm, 1, {"bottom"});
+              if (root)
+                prm.print_parameters(std::cout,
+                                     style == "json" ?
+                                       dealii::ParameterHandler::JSON :
+                                       dealii::ParameterHandler::PRM);
+              return 0;
+            }
+          else if (arg == "--set")
+            {
+              AssertThrow(i + 1 < argc,
+                          dealii::ExcMessage("--set needs an argument "
+                                             "Section/Parameter=value."));
+              const std::string setting = argv[++i];
+              const auto        eq      = setting.find('=');
+              AssertThrow(eq != std::string::npos,
+                          dealii::ExcMessage("--set '" + setting +
+                                             "': expected "
+                                             "Section/Parameter=value."));
+              overrides.emplace_back(setting.substr(0, eq),
+                                     setting.substr(eq + 1));
+            }
+          else if (!arg.empty() && arg[0] == '-')
+            AssertThrow(false,
+                        dealii::ExcMessage("Unknown option '" + arg +
+                                           "'; see mpmcd --help."))
+          else
+            {
+              AssertThrow(filename.empty(),
+                          dealii::ExcMessage("More than one parameter file "
+                                             "given ('" +
+                                             filename + "', '" + arg + "')."));
+              filename = arg;
+            }
+        }
+      AssertThrow(!filename.empty(),
+                  dealii::ExcMessage("No parameter file given; see mpmcd "
+                                     "--help."));
+
+      dealii::ParameterHandler prm;
+      Parameters<2>            parameters;
+      read_parameters(filename, overrides, prm, parameters);
+      Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
+      simulator.run();
+    }
+  catch (const std::exception &e)
+    {
+      if (root)
+        std::cerr << "mpmcd: error: " << error_message(e) << std::endl;
+      return 1;
+    }
+  return 0;
+}

@@ -1,0 +1,162 @@
+#include <deal.II/base/exceptions.h>
+
+#include <mpmcd/material/linear_elastic.h>
+
+#include <cmath>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  LinearElastic<dim>::declare_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry("Young's modulus",
+                      "1e7",
+                      Patterns::Double(0),
+                      "Young's modulus E [Pa]; must be positive.");
+    prm.declare_entry("Poisson's ratio",
+                      "0.45",
+                      Patterns::Double(-1, 0.5),
+                      "Poisson's ratio nu; -1 < nu < 0.5.");
+    prm.declare_entry(
+      "Plane",
+      "stress",
+      Patterns::Selection("stress|strain"),
+      "The 2D model: 'stress' (plane stress, the paper's choice: thin "
+      "particles, sigma_zz = 0) or 'strain' (plane strain: long cylinders, "
+      "eps_zz = 0). Ignored in 3D.");
+  }
+
+
+
+  template <int dim>
+  void
+  LinearElastic<dim>::parse_parameters(ParameterHandler &prm)
+  {
+    const double E  = prm.get_double("Young's modulus");
+    const double nu = prm.get_double("Poisson's ratio");
+    AssertThrow(E > 0,
+                ExcMessage("Parameter 'Young's modulus' must be positive, "
+                           "but is " +
+                           std::to_string(E) + "."));
+    AssertThrow(nu > -1 && nu < 0.5,
+                ExcMessage("Parameter 'Poisson's ratio' must lie in "
+                           "(-1, 0.5), but is " +
+                           std::to_string(nu) + "."));
+    set_moduli(E, nu, prm.get("Plane") == "stress");
+  }
+
+
+
+  template <int dim>
+  void
+  LinearElastic<dim>::set_moduli(const double E,
+                                 const double nu,
+                                 const bool   plane)
+  {
+    youngs_modulus = E;
+    poisson_ratio  = nu;
+    plane_stress   = plane;
+    compute_tensors();
+  }
+
+
+
+  template <int dim>
+  void
+  LinearElastic<dim>::compute_tensors()
+  {
+    const double E  = youngs_modulus;
+    const double nu = poisson_ratio;
+    const double mu = E / (2 * (1 + nu));
+    double       lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
+    if (dim == 2 && plane_stress)
+      lambda = E * nu / (1 - nu * nu);
+    elasticity = lambda * outer_product(unit_symmetric_tensor<dim>(),
+                                        unit_symmetric_tensor<dim>()) +
+                 2 * mu * identity_tensor<dim>();
+    compliance = invert(elasticity);
+  }
+
+
+
+  template <int dim>
+  SymmetricTensor<2, dim>
+  LinearElastic<dim>::stress(const MaterialState<dim> &state) const
+  {
+    const Tensor<2, dim> &G = state.displacement_gradient;
+    // Hughes-Winget incremental rotation dR = (I - W/2)^{-1} (I + W/2).
+    const Tensor<2, dim> W  = 0.5 * (G - transpose(G));
+    const Tensor<2, dim> I  = unit_symmetric_tensor<dim>();
+    const Tensor<2, dim> dR = invert(I - 0.5 * W) * (I + 0.5 * W);
+    const Tensor<2, dim> rotated =
+      dR * Tensor<2, dim>(state.old_stress) * transpose(dR);
+    return symmetrize(rotated) + elasticity * symmetrize(G);
+  }
+
+
+
+  template <int dim>
+  SymmetricTensor<4, dim>
+  LinearElastic<dim>::tangent(const MaterialState<dim> &) const
+  {
+    return elasticity;
+  }
+
+
+
+  template <int dim>
+  bool
+  LinearElastic<dim>::tangent_is_constant() const
+  {
+    return true;
+  }
+
+
+
+  template <int dim>
+  double
+  LinearElastic<dim>::strain_energy_density(
+    const SymmetricTensor<2, dim> &stress,
+    const Tensor<2, dim> &) const
+  {
+    return 0.5 * (stress * (compliance * stress));
+  }
+
+
+
+  template <int dim>
+  double
+  LinearElastic<dim>::von_mises_stress(
+    const SymmetricTensor<2, dim> &stress) const
+  {
+    SymmetricTensor<2, 3> s;
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = i; j < dim; ++j)
+        s[i][j] = stress[i][j];
+    if (dim == 2 && !plane_stress)
+      s[2][2] = poisson_ratio * (stress[0][0] + stress[1][1]);
+    const SymmetricTensor<2, 3> dev = deviator(s);
+    return std::sqrt(1.5 * (dev * dev));
+  }
+
+
+
+  template <int dim>
+  double
+  LinearElastic<dim>::p_wave_modulus() const
+  {
+    return elasticity[0][0][0][0];
+  }
+
+
+
+  template class LinearElastic<2>;
+  template class LinearElastic<3>;
+} // namespace mpmcd
+
+MPMCD_REGISTER_MATERIAL(
+  LinearElastic,
+  "linear elastic",
+  "Linear isotropic elasticity at small strain (the paper's law), plane "
+  "stress or plane strain, with an incrementally objective stress update.")

@@ -1,0 +1,559 @@
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/utilities.h>
+
+#include <mpmcd/scene/parameters.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace mpmcd
+{
+  namespace
+  {
+    /**
+     * A pattern for a list of exactly dim numbers.
+     */
+    template <int dim>
+    Patterns::List
+    vector_pattern()
+    {
+      return Patterns::List(Patterns::Double(), dim, dim, ",");
+    }
+
+    template <int dim>
+    Tensor<1, dim>
+    get_vector(ParameterHandler &prm, const std::string &name)
+    {
+      const std::vector<double> values = Utilities::string_to_double(
+        Utilities::split_string_list(prm.get(name), ','));
+      Tensor<1, dim> t;
+      for (unsigned int d = 0; d < dim; ++d)
+        t[d] = values[d];
+      return t;
+    }
+
+    template <int dim>
+    std::string
+    unit_vector(const unsigned int k)
+    {
+      std::string s;
+      for (unsigned int d = 0; d < dim; ++d)
+        s += (d == 0 ? "" : ", ") + std::string(d == k ? "1" : "0");
+      return s;
+    }
+
+    template <int dim>
+    std::string
+    constant_vector(const std::string &value)
+    {
+      std::string s = value;
+      for (unsigned int d = 1; d < dim; ++d)
+        s += ", " + value;
+      return s;
+    }
+
+    template <int dim>
+    std::string
+    zero_vector()
+    {
+      return constant_vector<dim>("0");
+    }
+
+    void
+    require(const bool condition, const std::string &message)
+    {
+      AssertThrow(condition, ExcMessage(message));
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  void
+  Parameters<dim>::declare_parameters(
+    ParameterHandler &              prm,
+    const unsigned int              n_bodies,
+    const std::vector<std::string> &wall_names)
+  {
+    prm.enter_subsection("Time");
+    {
+      prm.declare_entry("End time",
+                        "1e-4",
+                        Patterns::Double(),
+                        "Simulated time at which the run stops [s].");
+      prm.declare_entry("Time step",
+                        "1e-7",
+                        Patterns::Double(),
+                        "Time step dt [s]; must be positive. The scheme is "
+                        "implicit (trapezoidal rule), so dt may exceed the "
+                        "elastic limit h/c.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Grid");
+    {
+      prm.declare_entry("Cell size",
+                        "2.5e-5",
+                        Patterns::Double(),
+                        "Size h of the square cells of the background grid "
+                        "[m]; must be positive. With 2x2 points per cell the "
+                        "resolution is xi = h / (2 R).");
+      prm.declare_entry("Lower corner",
+                        zero_vector<dim>(),
+                        vector_pattern<dim>(),
+                        "Lower corner of the background grid [m].");
+      prm.declare_entry("Upper corner",
+                        constant_vector<dim>("1e-3"),
+                        vector_pattern<dim>(),
+                        "Upper corner of the background grid [m]; moved up "
+                        "to a whole number of cells.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Solver");
+    {
+      prm.declare_entry(
+        "Displacement tolerance",
+        "0.1",
+        Patterns::Double(0),
+        "eps1 of the Newton criterion C1: ||du_k|| / max_j ||du_j|| < eps1, "
+        "with the Euclidean (not squared) norm over all nodal displacement "
+        "increments of the step.");
+      prm.declare_entry(
+        "Energy tolerance",
+        "1e-3",
+        Patterns::Double(0),
+        "eps2 of the Newton criterion C2: |du_k . R_k| / |du_1 . R_1| < eps2, "
+        "R the residual including the contact forces.");
+      prm.declare_entry("Max Newton iterations",
+                        "30",
+                        Patterns::Integer(1),
+                        "Newton iterations after which a step fails with an "
+                        "error.");
+      prm.declare_entry(
+        "Linear solver",
+        "direct",
+        Patterns::Selection("direct|cg-amg"),
+        "Solver for each body's tangent system: 'direct' (Trilinos Amesos "
+        "KLU factorisation, reused for the contact compliance) or 'cg-amg' "
+        "(conjugate gradients with Trilinos ML algebraic multigrid).");
+      prm.declare_entry("Linear solver tolerance",
+                        "1e-12",
+                        Patterns::Double(0),
+                        "Relative residual tolerance of 'cg-amg'.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Contact");
+    {
+      prm.declare_entry(
+        "Tolerance",
+        "1e-8",
+        Patterns::Double(0),
+        "The projected Gauss-Seidel stops when the largest change of a "
+        "contact force in a sweep, over the largest contact force, is below "
+        "this value (a max norm).");
+      prm.declare_entry("Max sweeps",
+                        "10000",
+                        Patterns::Integer(1),
+                        "Gauss-Seidel sweeps after which the contact solve of "
+                        "a Newton iteration counts as not converged.");
+      prm.declare_entry(
+        "Gap rule",
+        "displacement",
+        Patterns::Selection("clipped|full|displacement"),
+        "How the geometric gap g enters the Signorini condition on the "
+        "end-of-step normal velocity v_n: 'clipped' v_n >= -max(g,0)/dt; "
+        "'full' v_n >= -g/dt; 'displacement' the trapezoidal step "
+        "displacement closes at most the gap, dt/2 (v_n^n + v_n) >= -g.");
+      prm.declare_entry("Activation distance",
+                        "1",
+                        Patterns::Double(0),
+                        "A node becomes a candidate contact when the gap "
+                        "between the outlines at it is below this many cell "
+                        "sizes.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Physics");
+    {
+      prm.declare_entry("Gravity",
+                        zero_vector<dim>(),
+                        vector_pattern<dim>(),
+                        "Gravitational acceleration [m/s^2].");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Bodies");
+    {
+      prm.declare_entry("Number of bodies",
+                        "1",
+                        Patterns::Integer(1),
+                        "Number of bodies; each has a subsection 'Body k', k "
+                        "= 0, 1, ...");
+      for (unsigned int b = 0; b < n_bodies; ++b)
+        {
+          prm.enter_subsection("Body " + std::to_string(b));
+          prm.declare_entry("Shape",
+                            "disk",
+                            Patterns::Selection("disk|rectangle"),
+                            "Initial shape of the body.");
+          prm.declare_entry("Center",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Centre of a disk [m].");
+          prm.declare_entry("Radius",
+                            "5e-4",
+                            Patterns::Double(),
+                            "Radius of a disk [m]; must be positive.");
+          prm.declare_entry("Lower corner",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Lower corner of a rectangle [m].");
+          prm.declare_entry("Upper corner",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Upper corner of a rectangle [m].");
+          prm.declare_entry("Velocity",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Initial velocity [m/s].");
+          prm.declare_entry("Density",
+                            "990",
+                            Patterns::Double(),
+                            "Mass density [kg/m^3]; must be positive.");
+          prm.declare_entry("Points per cell",
+                            "2",
+                            Patterns::Integer(1, 8),
+                            "Material points per cell and direction (2 gives "
+                            "the paper's 2x2 per cell).");
+          prm.declare_entry("Material",
+                            "linear elastic",
+                            Patterns::Selection(MaterialFactory<dim>::names()),
+                            "Constitutive law of the body, set in its "
+                            "subsection of the same name. " +
+                              MaterialFactory<dim>::descriptions());
+          MaterialFactory<dim>::declare_parameters(prm);
+          prm.leave_subsection();
+        }
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Walls");
+    {
+      prm.declare_entry("Names",
+                        "",
+                        Patterns::List(Patterns::Anything()),
+                        "Comma-separated names of the rigid walls; each has a "
+                        "subsection of its name. Statistics columns are "
+                        "named wall_<name>_fx and so on.");
+      for (const auto &name : wall_names)
+        {
+          prm.enter_subsection(name);
+          prm.declare_entry("Point",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "A point on the wall's plane at t = 0 [m].");
+          prm.declare_entry("Normal",
+                            unit_vector<dim>(dim - 1),
+                            vector_pattern<dim>(),
+                            "Normal of the plane, pointing to the side of the "
+                            "bodies; normalised on input.");
+          prm.declare_entry("Velocity",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Prescribed velocity of the wall [m/s].");
+          prm.declare_entry("Friction coefficient",
+                            "0",
+                            Patterns::Double(0),
+                            "Coulomb friction coefficient between the wall "
+                            "and the bodies.");
+          prm.leave_subsection();
+        }
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    {
+      prm.declare_entry("Directory",
+                        "output",
+                        Patterns::Anything(),
+                        "Directory for statistics.csv, parameters.prm and "
+                        "the ParaView files; created if missing.");
+      prm.declare_entry("Interval",
+                        "100",
+                        Patterns::Integer(0),
+                        "Steps between field outputs (ParaView files); 0 "
+                        "for none.");
+      prm.declare_entry("Progress",
+                        "true",
+                        Patterns::Bool(),
+                        "Print a one-line progress report while running.");
+      prm.declare_entry("Timer summary",
+                        "true",
+                        Patterns::Bool(),
+                        "Print the TimerOutput summary at the end.");
+    }
+    prm.leave_subsection();
+  }
+
+
+
+  template <int dim>
+  void
+  Parameters<dim>::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Time");
+    end_time  = prm.get_double("End time");
+    time_step = prm.get_double("Time step");
+    const std::string time_step_text = prm.get("Time step");
+    prm.leave_subsection();
+    require(time_step > 0,
+            "Parameter 'Time/Time step' must be positive, but is " +
+              time_step_text + ".");
+    require(end_time >= 0,
+            "Parameter 'Time/End time' must not be negative.");
+
+    prm.enter_subsection("Grid");
+    cell_size  = prm.get_double("Cell size");
+    const std::string cell_size_text = prm.get("Cell size");
+    grid_lower = Point<dim>(get_vector<dim>(prm, "Lower corner"));
+    grid_upper = Point<dim>(get_vector<dim>(prm, "Upper corner"));
+    prm.leave_subsection();
+    require(cell_size > 0,
+            "Parameter 'Grid/Cell size' must be positive, but is " +
+              cell_size_text + ".");
+    for (unsigned int d = 0; d < dim; ++d)
+      require(grid_upper[d] > grid_lower[d],
+              "Parameters 'Grid/Upper corner' and 'Grid/Lower corner': the "
+              "upper corner must lie above the lower one in every "
+              "coordinate.");
+
+    prm.enter_subsection("Solver");
+    displacement_tolerance = prm.get_double("Displacement tolerance");
+    energy_tolerance       = prm.get_double("Energy tolerance");
+    max_newton_iterations  = prm.get_integer("Max Newton iterations");
+    linear_solver          = prm.get("Linear solver");
+    linear_tolerance       = prm.get_double("Linear solver tolerance");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Contact");
+    contact_tolerance   = prm.get_double("Tolerance");
+    max_contact_sweeps  = prm.get_integer("Max sweeps");
+    gap_rule            = prm.get("Gap rule");
+    activation_distance = prm.get_double("Activation distance");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Physics");
+    gravity = get_vector<dim>(prm, "Gravity");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Bodies");
+    const unsigned int n_bodies = prm.get_integer("Number of bodies");
+    bodies.resize(n_bodies);
+    for (unsigned int b = 0; b < n_bodies; ++b)
+      {
+        const std::string section = "Bodies/Body " + std::to_string(b) + "/";
+        prm.enter_subsection("Body " + std::to_string(b));
+        BodyParameters<dim> &body = bodies[b];
+        body.shape                = prm.get("Shape");
+        body.center               = Point<dim>(get_vector<dim>(prm, "Center"));
+        body.radius               = prm.get_double("Radius");
+        body.lower    = Point<dim>(get_vector<dim>(prm, "Lower corner"));
+        body.upper    = Point<dim>(get_vector<dim>(prm, "Upper corner"));
+        body.velocity = get_vector<dim>(prm, "Velocity");
+        body.density  = prm.get_double("Density");
+        body.points_per_direction = prm.get_integer("Points per cell");
+        body.material_name        = prm.get("Material");
+        try
+          {
+            body.material =
+              MaterialFactory<dim>::create(body.material_name, prm);
+          }
+        catch (const std::exception &e)
+          {
+            prm.leave_subsection();
+            prm.leave_subsection();
+            require(false,
+                    "In subsection '" + section +
+                      MaterialFactory<dim>::subsection_name(
+                        body.material_name) +
+                      "': " + error_message(e));
+          }
+        prm.leave_subsection();
+        require(body.density > 0,
+                "Parameter '" + section + "Density' must be positive.");
+        if (body.shape == "disk")
+          require(body.radius > 0,
+                  "Parameter '" + section + "Radius' must be positive.");
+        else
+          for (unsigned int d = 0; d < dim; ++d)
+            require(body.upper[d] > body.lower[d],
+                    "Parameters '" + section + "Upper corner' and '" +
+                      section +
+                      "Lower corner': the rectangle must have positive "
+                      "extent in every coordinate.");
+      }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Walls");
+    const std::vector<std::string> names =
+      Utilities::split_string_list(prm.get("Names"), ',');
+    walls.clear();
+    for (const auto &name : names)
+      {
+        prm.enter_subsection(name);
+        WallParameters<dim> wall;
+        wall.name              = name;
+        wall.point             = Point<dim>(get_vector<dim>(prm, "Point"));
+        wall.normal            = get_vector<dim>(prm, "Normal");
+        wall.velocity          = get_vector<dim>(prm, "Velocity");
+        wall.friction          = prm.get_double("Friction coefficient");
+        prm.leave_subsection();
+        require(wall.normal.norm() > 0,
+                "Parameter 'Walls/" + name +
+                  "/Normal' must be a non-zero vector.");
+        wall.normal /= wall.normal.norm();
+        walls.push_back(wall);
+      }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    output_directory = prm.get("Directory");
+    output_interval  = prm.get_integer("Interval");
+    progress         = prm.get_bool("Progress");
+    timer_summary    = prm.get_bool("Timer summary");
+    prm.leave_subsection();
+    require(!output_directory.empty(),
+            "Parameter 'Output/Directory' must not be empty.");
+  }
+
+
+
+  void
+  set_parameter(ParameterHandler & prm,
+                const std::string &path,
+                const std::string &value)
+  {
+    const std::vector<std::string> parts =
+      Utilities::split_string_list(path, '/');
+    AssertThrow(parts.size() >= 1 && !parts.back().empty(),
+                ExcMessage("--set '" + path +
+                           "': expected Section/Parameter=value."));
+    for (unsigned int i = 0; i + 1 < parts.size(); ++i)
+      prm.enter_subsection(parts[i]);
+    try
+      {
+        prm.set(parts.back(), value);
+      }
+    catch (const std::exception &e)
+      {
+        for (unsigned int i = 0; i + 1 < parts.size(); ++i)
+          prm.leave_subsection();
+        AssertThrow(false,
+                    ExcMessage("--set '" + path + "=" + value +
+                               "': " + error_message(e)));
+      }
+    for (unsigned int i = 0; i + 1 < parts.size(); ++i)
+      prm.leave_subsection();
+  }
+
+
+
+  std::string
+  error_message(const std::exception &e)
+  {
+    std::string text = e.what();
+    const std::string marker = "Additional information:";
+    const auto        start  = text.find(marker);
+    if (start != std::string::npos)
+      {
+        text = text.substr(start + marker.size());
+        const auto end = text.find("Stacktrace:");
+        if (end != std::string::npos)
+          text = text.substr(0, end);
+        const auto dashes = text.find("--------------------");
+        if (dashes != std::string::npos)
+          text = text.substr(0, dashes);
+      }
+    // Collapse white space.
+    std::string result;
+    bool        space = false;
+    for (const char c : text)
+      if (std::isspace(static_cast<unsigned char>(c)))
+        space = !result.empty();
+      else
+        {
+          if (space)
+            result += ' ';
+          result += c;
+          space = false;
+        }
+    return result;
+  }
+
+
+
+  template <int dim>
+  void
+  read_parameters(
+    const std::string &                                     filename,
+    const std::vector<std::pair<std::string, std::string>> &overrides,
+    ParameterHandler &                                      prm,
+    Parameters<dim> &                                       parameters)
+  {
+    {
+      std::ifstream in(filename);
+      AssertThrow(in.good(),
+                  ExcMessage("Cannot open the parameter file '" + filename +
+                             "': no such file, or not readable."));
+    }
+
+    // First pass: how many bodies, which walls.
+    unsigned int             n_bodies = 1;
+    std::vector<std::string> wall_names;
+    {
+      ParameterHandler first;
+      Parameters<dim>::declare_parameters(first, 0, {});
+      first.parse_input(filename, "", true);
+      for (const auto &o : overrides)
+        if (o.first == "Bodies/Number of bodies" || o.first == "Walls/Names")
+          set_parameter(first, o.first, o.second);
+      n_bodies = first.get_integer({"Bodies"}, "Number of bodies");
+      wall_names =
+        Utilities::split_string_list(first.get({"Walls"}, "Names"), ',');
+      for (unsigned int i = 0; i < wall_names.size(); ++i)
+        {
+          AssertThrow(wall_names[i].find('/') == std::string::npos,
+                      ExcMessage("Parameter 'Walls/Names': a wall name must "
+                                 "not contain '/'."));
+          for (unsigned int j = 0; j < i; ++j)
+            AssertThrow(wall_names[i] != wall_names[j],
+                        ExcMessage("Parameter 'Walls/Names': the wall name '" +
+                                   wall_names[i] + "' appears twice."));
+        }
+    }
+
+    // Second pass: every parameter, strictly.
+    Parameters<dim>::declare_parameters(prm, n_bodies, wall_names);
+    prm.parse_input(filename, "", false);
+    for (const auto &o : overrides)
+      set_parameter(prm, o.first, o.second);
+    parameters.parse_parameters(prm);
+  }
+
+
+
+  template struct Parameters<2>;
+  template struct Parameters<3>;
+  template void
+  read_parameters(const std::string &,
+                  const std::vector<std::pair<std::string, std::string>> &,
+                  ParameterHandler &,
+                  Parameters<2> &);
+  template void
+  read_parameters(const std::string &,
+                  const std::vector<std::pair<std::string, std::string>> &,
+                  ParameterHandler &,
+                  Parameters<3> &);
+} // namespace mpmcd

@@ -1,0 +1,341 @@
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/grid/filtered_iterator.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <mpmcd/body/shape.h>
+#include <mpmcd/simulator.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace mpmcd
+{
+  template <int dim>
+  Simulator<dim>::Simulator(const Parameters<dim> & parameters,
+                            const ParameterHandler &prm,
+                            const MPI_Comm          mpi_communicator)
+    : parameters(parameters)
+    , prm(prm)
+    , mpi_communicator(mpi_communicator)
+    , pcout(std::cout,
+            Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+    , timer_stream(std::cout,
+                   Utilities::MPI::this_mpi_process(mpi_communicator) == 0 &&
+                     parameters.timer_summary)
+    , timer(mpi_communicator,
+            timer_stream,
+            TimerOutput::never,
+            TimerOutput::wall_times)
+    , grid(mpi_communicator,
+           parameters.grid_lower,
+           parameters.grid_upper,
+           parameters.cell_size)
+    , particle_handler(grid.get_triangulation(),
+                       grid.get_mapping(),
+                       PointProperty<dim>::n_properties)
+    , time(0)
+    , dt(parameters.time_step)
+    , step(0)
+    , newton_iterations(0)
+    , contact_sweeps(0)
+    , output_index(0)
+  {
+    validate_scene();
+    seed_bodies();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::validate_scene() const
+  {
+    const double h = parameters.cell_size;
+    for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
+      {
+        const auto &       body    = parameters.bodies[b];
+        const std::string  section = "Bodies/Body " + std::to_string(b);
+        std::unique_ptr<Shape<dim>> shape;
+        if (body.shape == "disk")
+          shape = std::make_unique<Disk<dim>>(body.center, body.radius);
+        else
+          shape = std::make_unique<Rectangle<dim>>(body.lower, body.upper);
+
+        const Point<dim> lo = shape->bounding_box_lower();
+        const Point<dim> hi = shape->bounding_box_upper();
+        for (unsigned int d = 0; d < dim; ++d)
+          AssertThrow(lo[d] >= grid.lower_corner()[d] &&
+                        hi[d] <= grid.upper_corner()[d],
+                      ExcMessage("Body " + std::to_string(b) + " ('" +
+                                 section +
+                                 "') does not lie inside the grid "
+                                 "('Grid/Lower corner', 'Grid/Upper "
+                                 "corner'): every body must start inside "
+                                 "the background grid."));
+
+        for (const auto &wall : parameters.walls)
+          for (const auto &p : shape->outline(h / 4))
+            AssertThrow((p - wall.point) * wall.normal >= -1e-9 * h,
+                        ExcMessage(
+                          "Body " + std::to_string(b) + " ('" + section +
+                          "') overlaps the wall '" + wall.name +
+                          "' at the start: its outline lies " +
+                          std::to_string(-(p - wall.point) * wall.normal) +
+                          " m behind the plane. Move the body or the wall "
+                          "('Walls/" +
+                          wall.name + "/Point') so that they at most touch."));
+        AssertThrow(body.points_per_direction >= 1, ExcInternalError());
+      }
+    AssertThrow(parameters.bodies.size() > 0,
+                ExcMessage("Parameter 'Bodies/Number of bodies' must be at "
+                           "least 1."));
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::seed_bodies()
+  {
+    using P = PointProperty<dim>;
+    const double h = parameters.cell_size;
+
+    std::vector<Point<dim>>          positions;
+    std::vector<std::vector<double>> properties;
+    const bool root = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
+
+    outlines.resize(parameters.bodies.size());
+    body_initial_mass.assign(parameters.bodies.size(), 0.);
+    for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
+      {
+        const auto &                body = parameters.bodies[b];
+        std::unique_ptr<Shape<dim>> shape;
+        if (body.shape == "disk")
+          shape = std::make_unique<Disk<dim>>(body.center, body.radius);
+        else
+          shape = std::make_unique<Rectangle<dim>>(body.lower, body.upper);
+
+        const auto seeds = seed_points(*shape,
+                                       grid.lower_corner(),
+                                       h,
+                                       body.points_per_direction);
+        for (const auto &seed : seeds)
+          {
+            body_initial_mass[b] += body.density * seed.volume;
+            if (!root)
+              continue;
+            std::vector<double> prop(P::n_properties, 0.);
+            prop[P::mass]           = body.density * seed.volume;
+            prop[P::volume]         = seed.volume;
+            prop[P::initial_volume] = seed.volume;
+            prop[P::body_id]        = b;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                prop[P::velocity + d]                     = body.velocity[d];
+                prop[P::deformation_gradient + d * dim + d] = 1;
+              }
+            positions.push_back(seed.location);
+            properties.push_back(prop);
+          }
+        outlines[b].reinit(shape->outline(h / 4));
+      }
+
+    const auto local_boxes = GridTools::compute_mesh_predicate_bounding_box(
+      grid.get_triangulation(), IteratorFilters::LocallyOwnedCell());
+    const auto global_boxes =
+      Utilities::MPI::all_gather(mpi_communicator, local_boxes);
+    std::vector<types::particle_index> ids(positions.size());
+    for (unsigned int i = 0; i < ids.size(); ++i)
+      ids[i] = i;
+    particle_handler.insert_global_particles(positions,
+                                             global_boxes,
+                                             properties,
+                                             ids);
+    n_initial_particles = particle_handler.n_global_particles();
+    AssertThrow(n_initial_particles > 0,
+                ExcMessage("The bodies have no material points: is 'Grid/"
+                           "Cell size' larger than the bodies?"));
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::prepare_output()
+  {
+    const std::string &dir = parameters.output_directory;
+    bool               ok  = true;
+    std::string        why;
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        std::error_code error;
+        std::filesystem::create_directories(dir, error);
+        if (error)
+          {
+            ok  = false;
+            why = error.message();
+          }
+        else
+          {
+            std::ofstream out(dir + "/parameters.prm");
+            prm.print_parameters(out, ParameterHandler::PRM);
+            if (!out.good())
+              {
+                ok  = false;
+                why = "cannot write files there";
+              }
+          }
+      }
+    ok = Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
+    AssertThrow(ok,
+                ExcMessage("Parameter 'Output/Directory': cannot use '" + dir +
+                           "' as output directory (" + why +
+                           "); it must be a writable directory."));
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::run()
+  {
+    const unsigned int n_steps = static_cast<unsigned int>(
+      std::ceil(parameters.end_time / parameters.time_step - 1e-9));
+    run_steps(n_steps);
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::run_steps(const unsigned int n_steps)
+  {
+    start_wall_time = last_progress = std::chrono::steady_clock::now();
+    if (step == 0)
+      {
+        prepare_output();
+        setup_body_dofs();
+        compute_point_cache();
+        particles_to_grid();
+        record_statistics();
+        if (parameters.output_interval > 0)
+          write_fields();
+      }
+
+    const unsigned int last_step = step + n_steps;
+    while (step < last_step)
+      {
+        {
+          TimerOutput::Scope t(timer, "1 transfer to grid");
+          setup_body_dofs();
+          compute_point_cache();
+          particles_to_grid();
+        }
+        {
+          TimerOutput::Scope t(timer, "2 contact detection");
+          find_contacts();
+        }
+        solve_time_step();
+        {
+          TimerOutput::Scope t(timer, "5 transfer to points");
+          grid_to_particles();
+        }
+        time += dt;
+        ++step;
+        {
+          TimerOutput::Scope t(timer, "6 output");
+          record_statistics();
+          if (parameters.output_interval > 0 &&
+              step % parameters.output_interval == 0)
+            write_fields();
+        }
+        report_progress(step == last_step);
+      }
+    if (parameters.output_interval > 0 &&
+        step % parameters.output_interval != 0)
+      write_fields();
+    pcout << "Output written to " << parameters.output_directory << "/"
+          << std::endl;
+    if (parameters.timer_summary)
+      timer.print_summary();
+  }
+
+
+
+  template <int dim>
+  const Statistics &
+  Simulator<dim>::get_statistics() const
+  {
+    return statistics;
+  }
+
+
+
+  template <int dim>
+  const Particles::ParticleHandler<dim> &
+  Simulator<dim>::get_particle_handler() const
+  {
+    return particle_handler;
+  }
+
+
+
+  template <int dim>
+  const BackgroundGrid<dim> &
+  Simulator<dim>::get_grid() const
+  {
+    return grid;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  Simulator<dim>::n_bodies() const
+  {
+    return parameters.bodies.size();
+  }
+
+
+
+  template <int dim>
+  const BodyField<dim> &
+  Simulator<dim>::get_body_field(const unsigned int b) const
+  {
+    return fields[b];
+  }
+
+
+
+  template <int dim>
+  const std::vector<ContactPoint<dim>> &
+  Simulator<dim>::get_contacts() const
+  {
+    return contacts;
+  }
+
+
+
+  template <int dim>
+  const Vector<double> &
+  Simulator<dim>::get_contact_forces() const
+  {
+    return contact_forces;
+  }
+
+
+
+  template <int dim>
+  const ContactProblem &
+  Simulator<dim>::get_contact_problem() const
+  {
+    return contact_problem;
+  }
+
+
+
+  template class Simulator<2>;
+} // namespace mpmcd

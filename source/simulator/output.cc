@@ -1,0 +1,258 @@
+#include <deal.II/base/mpi.h>
+
+#include <mpmcd/output/point_output.h>
+#include <mpmcd/simulator.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  Simulator<dim>::record_statistics()
+  {
+    using P                 = PointProperty<dim>;
+    const unsigned int nb   = fields.size();
+    const unsigned int nw   = parameters.walls.size();
+    const bool per_body     = nb <= 8;
+
+    // Sums over the points: energies, and per body mass, m x, m v.
+    // Minima: the points' distance to each wall.
+    std::vector<double> sums(2 + nb * (1 + 2 * dim), 0.);
+    std::vector<double> minima(nw, std::numeric_limits<double>::max());
+    for (const auto &particle : particle_handler)
+      {
+        const auto         props = particle.get_properties();
+        const unsigned int b     = static_cast<unsigned int>(props[P::body_id]);
+        const double       m     = props[P::mass];
+        Tensor<1, dim>     v;
+        Tensor<2, dim>     F;
+        SymmetricTensor<2, dim> stress;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            v[d] = props[P::velocity + d];
+            for (unsigned int e = 0; e < dim; ++e)
+              F[d][e] = props[P::deformation_gradient + d * dim + e];
+          }
+        for (unsigned int k = 0;
+             k < SymmetricTensor<2, dim>::n_independent_components;
+             ++k)
+          stress.access_raw_entry(k) = props[P::stress + k];
+        sums[0] += 0.5 * m * v.norm_square();
+        sums[1] += props[P::volume] *
+                   parameters.bodies[b].material->strain_energy_density(stress,
+                                                                        F);
+        double *body = &sums[2 + b * (1 + 2 * dim)];
+        body[0] += m;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            body[1 + d] += m * particle.get_location()[d];
+            body[1 + dim + d] += m * v[d];
+          }
+        for (unsigned int w = 0; w < nw; ++w)
+          {
+            const auto &       wall  = parameters.walls[w];
+            const Point<dim>   plane = wall.point + wall.velocity * time;
+            minima[w] = std::min(minima[w],
+                                 (particle.get_location() - plane) *
+                                   wall.normal);
+          }
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()),
+                        mpi_communicator,
+                        ArrayView<double>(sums.data(), sums.size()));
+    Utilities::MPI::min(ArrayView<const double>(minima.data(), minima.size()),
+                        mpi_communicator,
+                        ArrayView<double>(minima.data(), minima.size()));
+
+    unsigned int n_dofs = 0, n_active = 0;
+    for (const auto &field : fields)
+      n_dofs += field.dofs.n_dofs();
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      if (contact_forces.size() == 2 * contacts.size() &&
+          contact_forces[2 * c] > 0)
+        ++n_active;
+
+    statistics.add_value("step", step);
+    statistics.add_value("time", time);
+    statistics.add_value("dt", dt);
+    statistics.add_value("newton_iterations", step > 0 ? newton_iterations : 0);
+    statistics.add_value("contact_sweeps", step > 0 ? contact_sweeps : 0);
+    statistics.add_value("dofs", n_dofs);
+    statistics.add_value("contact_candidates", contacts.size());
+    statistics.add_value("contact_nodes", n_active);
+    statistics.add_value("kinetic_energy", sums[0]);
+    statistics.add_value("strain_energy", sums[1]);
+
+    for (unsigned int w = 0; w < nw; ++w)
+      {
+        const auto &   wall = parameters.walls[w];
+        Tensor<1, dim> force;
+        for (unsigned int c = 0; c < contacts.size(); ++c)
+          if (contacts[c].wall == w &&
+              contact_forces.size() == 2 * contacts.size())
+            force -= contact_forces[2 * c] * contacts[c].normal +
+                     contact_forces[2 * c + 1] * contacts[c].tangent;
+        const std::string prefix = "wall_" + wall.name + "_";
+        statistics.add_value(prefix + "fx", force[0]);
+        statistics.add_value(prefix + "fy", force[1]);
+        statistics.add_value(prefix + "position",
+                             (wall.velocity * wall.normal) * time);
+        statistics.add_value(prefix + "min_distance", minima[w]);
+      }
+
+    if (per_body)
+      for (unsigned int b = 0; b < nb; ++b)
+        {
+          const double *    body   = &sums[2 + b * (1 + 2 * dim)];
+          const std::string prefix = "body_" + std::to_string(b) + "_";
+          statistics.add_value(prefix + "mass", body[0]);
+          statistics.add_value(prefix + "cx", body[1] / body[0]);
+          statistics.add_value(prefix + "cy", body[2] / body[0]);
+          statistics.add_value(prefix + "vx", body[1 + dim] / body[0]);
+          statistics.add_value(prefix + "vy", body[2 + dim] / body[0]);
+        }
+
+    for (const double value : sums)
+      AssertThrow(std::isfinite(value),
+                  ExcMessage("Numerical failure in step " +
+                             std::to_string(step) + " (t = " +
+                             std::to_string(time) +
+                             "): the state holds a NaN or infinity."));
+    statistics.end_row();
+
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        const std::string filename =
+          parameters.output_directory + "/statistics.csv";
+        std::ofstream out(filename,
+                          statistics.n_rows() == 1 ? std::ios::trunc :
+                                                     std::ios::app);
+        if (statistics.n_rows() == 1)
+          statistics.write_header(out);
+        statistics.write_row(out, statistics.n_rows() - 1);
+        AssertThrow(out.good(),
+                    ExcMessage("Cannot write '" + filename + "'."));
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::write_fields()
+  {
+    using P                = PointProperty<dim>;
+    const std::string &dir = parameters.output_directory;
+
+    PointOutput<dim> points;
+    points.reinit({{"body_id", 1},
+                   {"velocity", dim},
+                   {"stress", dim * dim},
+                   {"von_mises", 1},
+                   {"J", 1},
+                   {"mass", 1}});
+    for (const auto &particle : particle_handler)
+      {
+        const auto          props = particle.get_properties();
+        const unsigned int  b = static_cast<unsigned int>(props[P::body_id]);
+        std::vector<double> data;
+        data.push_back(b);
+        for (unsigned int d = 0; d < dim; ++d)
+          data.push_back(props[P::velocity + d]);
+        SymmetricTensor<2, dim> stress;
+        for (unsigned int k = 0;
+             k < SymmetricTensor<2, dim>::n_independent_components;
+             ++k)
+          stress.access_raw_entry(k) = props[P::stress + k];
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            data.push_back(stress[d][e]);
+        data.push_back(
+          parameters.bodies[b].material->von_mises_stress(stress));
+        data.push_back(props[P::volume] / props[P::initial_volume]);
+        data.push_back(props[P::mass]);
+        points.add_point(particle.get_location(), data);
+      }
+    particle_records.emplace_back(
+      time, points.write(dir, "particles", output_index, mpi_communicator));
+
+    // The nodes of each body's own mesh; each rank writes the nodes whose
+    // dofs it owns.
+    PointOutput<dim> nodes;
+    nodes.reinit({{"body_id", 1},
+                  {"mass", 1},
+                  {"velocity", dim},
+                  {"contact_force", dim}});
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        const BodyField<dim> &field = fields[b];
+        for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
+          {
+            if (!field.dofs.locally_owned_dofs().is_element(k * dim))
+              continue;
+            std::vector<double> data = {double(b), field.mass[k * dim]};
+            for (unsigned int d = 0; d < dim; ++d)
+              data.push_back(field.velocity[k * dim + d]);
+            for (unsigned int d = 0; d < dim; ++d)
+              data.push_back(field.contact_force.size() > 0 ?
+                               field.contact_force[k * dim + d] :
+                               0.);
+            nodes.add_point(grid.node_location(field.dofs.global_node(k)),
+                            data);
+          }
+      }
+    grid_records.emplace_back(
+      time, nodes.write(dir, "grid", output_index, mpi_communicator));
+
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        std::vector<std::vector<Point<dim>>> lines;
+        for (const auto &outline : outlines)
+          lines.push_back(outline.markers());
+        const std::string name =
+          "outlines-" + Utilities::int_to_string(output_index, 5) + ".vtu";
+        write_outlines(dir + "/" + name, lines);
+        outline_records.emplace_back(time, name);
+        write_pvd(dir + "/particles.pvd", particle_records);
+        write_pvd(dir + "/grid.pvd", grid_records);
+        write_pvd(dir + "/outlines.pvd", outline_records);
+      }
+    ++output_index;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::report_progress(const bool final)
+  {
+    if (!parameters.progress)
+      return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!final &&
+        std::chrono::duration<double>(now - last_progress).count() < 1.0)
+      return;
+    last_progress = now;
+    const double elapsed =
+      std::chrono::duration<double>(now - start_wall_time).count();
+    const double fraction =
+      parameters.end_time > 0 ? std::min(1.0, time / parameters.end_time) : 1;
+    const double remaining =
+      fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+    std::ostringstream line;
+    line << "step " << step << "  t = " << std::scientific
+         << std::setprecision(4) << time << " s  " << std::fixed
+         << std::setprecision(1) << 100 * fraction << "%  "
+         << "left ~" << std::setprecision(0) << remaining << " s  "
+         << "Newton " << newton_iterations << "  sweeps " << contact_sweeps;
+    pcout << line.str() << std::endl;
+  }
+
+
+
+  template class Simulator<2>;
+} // namespace mpmcd

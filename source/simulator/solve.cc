@@ -1,0 +1,360 @@
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+
+#include <mpmcd/simulator.h>
+
+#include <cmath>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  Simulator<dim>::solve_time_step()
+  {
+    const unsigned int nb = fields.size();
+
+    // Predictor: constant acceleration over the step.
+    for (auto &field : fields)
+      for (unsigned int i = 0; i < field.displacement.size(); ++i)
+        field.displacement[i] =
+          dt * field.velocity[i] + dt * dt / 4 * field.acceleration[i];
+
+    bool tangent_constant = true;
+    for (const auto &body : parameters.bodies)
+      tangent_constant = tangent_constant && body.material->tangent_is_constant();
+
+    // Warm start from the previous step's forces.
+    contact_forces.reinit(2 * contacts.size());
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      {
+        const auto it = previous_forces.find(contacts[c].key);
+        if (it != previous_forces.end())
+          {
+            contact_forces[2 * c]     = it->second.first;
+            contact_forces[2 * c + 1] = it->second.second;
+          }
+      }
+
+    monitor.reset(parameters.displacement_tolerance,
+                  parameters.energy_tolerance);
+    contact_sweeps = 0;
+    std::vector<Vector<double>> free_increment(nb), increment(nb);
+    bool                        converged = false;
+    for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)
+      {
+        {
+          TimerOutput::Scope t(timer, "3 assembly and factorisation");
+          assemble_residual();
+          if (k == 1 || !tangent_constant)
+            assemble_and_factorise_tangent();
+        }
+        if (!contacts.empty() && (k == 1 || !tangent_constant))
+          {
+            TimerOutput::Scope t(timer, "4 contact compliance");
+            assemble_contact_compliance();
+          }
+        {
+          TimerOutput::Scope t(timer, "3 linear solve");
+          for (unsigned int b = 0; b < nb; ++b)
+            solve_linear(b, fields[b].residual, free_increment[b]);
+        }
+
+        bool contact_converged = true;
+        for (unsigned int b = 0; b < nb; ++b)
+          fields[b].contact_force = 0;
+        if (!contacts.empty())
+          {
+            TimerOutput::Scope          t(timer, "4 contact solve");
+            std::vector<Vector<double>> v_free(nb);
+            for (unsigned int b = 0; b < nb; ++b)
+              {
+                const BodyField<dim> &field = fields[b];
+                v_free[b].reinit(field.displacement.size());
+                for (unsigned int i = 0; i < v_free[b].size(); ++i)
+                  v_free[b][i] =
+                    2 / dt * (field.displacement[i] + free_increment[b][i]) -
+                    field.velocity[i];
+              }
+            contact_problem.free_velocity = relative_velocities(v_free);
+            const ContactSolverResult result =
+              solve_contacts(contact_problem,
+                             contact_forces,
+                             parameters.contact_tolerance,
+                             parameters.max_contact_sweeps);
+            contact_sweeps += result.sweeps;
+            contact_converged = result.converged;
+            for (unsigned int b = 0; b < nb; ++b)
+              contact_nodal_forces(b, contact_forces, fields[b].contact_force);
+          }
+
+        double norm_square = 0, energy = 0;
+        {
+          TimerOutput::Scope t(timer, "3 linear solve");
+          for (unsigned int b = 0; b < nb; ++b)
+            {
+              BodyField<dim> &field = fields[b];
+              increment[b]          = free_increment[b];
+              if (!contacts.empty() && field.contact_force.l2_norm() > 0)
+                {
+                  Vector<double> correction;
+                  solve_linear(b, field.contact_force, correction);
+                  increment[b] += correction;
+                }
+              field.displacement += increment[b];
+              norm_square += increment[b].norm_sqr();
+              for (unsigned int i = 0; i < increment[b].size(); ++i)
+                energy += increment[b][i] *
+                          (field.residual[i] + field.contact_force[i]);
+            }
+        }
+        newton_iterations = k;
+        if (monitor.add_iteration(std::sqrt(norm_square),
+                                  energy,
+                                  contact_converged))
+          {
+            converged = true;
+            break;
+          }
+      }
+
+    AssertThrow(converged,
+                ExcMessage(
+                  "Newton's method did not converge in step " +
+                  std::to_string(step + 1) + " (t = " + std::to_string(time) +
+                  " to " + std::to_string(time + dt) + ") within " +
+                  std::to_string(parameters.max_newton_iterations) +
+                  " iterations ('Solver/Max Newton iterations'). Residual "
+                  "history:\n" +
+                  monitor.history() +
+                  "Reduce 'Time/Time step', loosen 'Solver/Displacement "
+                  "tolerance' or 'Solver/Energy tolerance', or allow more "
+                  "iterations."));
+
+    // Keep the forces for the next step's warm start.
+    previous_forces.clear();
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      if (contact_forces[2 * c] > 0)
+        previous_forces[contacts[c].key] = {contact_forces[2 * c],
+                                            contact_forces[2 * c + 1]};
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::assemble_residual()
+  {
+    using P              = PointProperty<dim>;
+    const unsigned int n = fields.size();
+    std::vector<unsigned int> offset(n + 1, 0);
+    for (unsigned int b = 0; b < n; ++b)
+      offset[b + 1] = offset[b] + fields[b].dofs.n_dofs();
+    std::vector<double> buffer(offset[n], 0.);
+
+    for (const auto &particle : particle_handler)
+      {
+        PointCache<dim> &     c     = cache[particle.get_local_index()];
+        const BodyField<dim> &field = fields[c.body];
+        const auto            props = particle.get_properties();
+
+        Tensor<2, dim> grad_u;
+        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double u = field.displacement[c.nodes[v] * dim + d];
+              for (unsigned int e = 0; e < dim; ++e)
+                grad_u[d][e] += u * c.gradients[v][e];
+            }
+        MaterialState<dim> state;
+        state.displacement_gradient = grad_u;
+        for (unsigned int k = 0;
+             k < SymmetricTensor<2, dim>::n_independent_components;
+             ++k)
+          state.old_stress.access_raw_entry(k) = props[P::stress + k];
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            state.old_deformation_gradient[d][e] =
+              props[P::deformation_gradient + d * dim + e];
+        c.displacement_gradient = grad_u;
+        c.trial_stress = parameters.bodies[c.body].material->stress(state);
+
+        const double  V    = props[P::volume];
+        double *const base = buffer.data() + offset[c.body];
+        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+          {
+            const Tensor<1, dim> f = -V * (c.trial_stress * c.gradients[v]);
+            for (unsigned int d = 0; d < dim; ++d)
+              base[c.nodes[v] * dim + d] += f[d];
+          }
+      }
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 &&
+        !buffer.empty())
+      Utilities::MPI::sum(ArrayView<const double>(buffer.data(), buffer.size()),
+                          mpi_communicator,
+                          ArrayView<double>(buffer.data(), buffer.size()));
+
+    for (unsigned int b = 0; b < n; ++b)
+      {
+        BodyField<dim> &field = fields[b];
+        for (unsigned int i = 0; i < field.residual.size(); ++i)
+          {
+            const double a_new = 4 / (dt * dt) * field.displacement[i] -
+                                 4 / dt * field.velocity[i] -
+                                 field.acceleration[i];
+            field.residual[i] = buffer[offset[b] + i] +
+                                field.external_force[i] -
+                                field.mass[i] * a_new;
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::assemble_and_factorise_tangent()
+  {
+    using P              = PointProperty<dim>;
+    constexpr unsigned int nc  = BackgroundGrid<dim>::nodes_per_cell;
+    constexpr unsigned int ndc = nc * dim;
+
+    for (auto &field : fields)
+      {
+        DynamicSparsityPattern dsp;
+        field.dofs.make_sparsity_pattern(grid, dsp);
+        field.matrix.reinit(field.dofs.locally_owned_dofs(),
+                            field.dofs.locally_owned_dofs(),
+                            dsp,
+                            mpi_communicator);
+      }
+
+    FullMatrix<double>                   local(ndc, ndc);
+    std::vector<types::global_dof_index> indices(ndc);
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c     = cache[particle.get_local_index()];
+        BodyField<dim> &       field = fields[c.body];
+        const auto             props = particle.get_properties();
+
+        MaterialState<dim> state;
+        state.displacement_gradient = c.displacement_gradient;
+        for (unsigned int k = 0;
+             k < SymmetricTensor<2, dim>::n_independent_components;
+             ++k)
+          state.old_stress.access_raw_entry(k) = props[P::stress + k];
+        const SymmetricTensor<4, dim> C =
+          parameters.bodies[c.body].material->tangent(state);
+        const double V = props[P::volume];
+
+        for (unsigned int a = 0; a < nc; ++a)
+          for (unsigned int i = 0; i < dim; ++i)
+            {
+              indices[a * dim + i] = c.nodes[a] * dim + i;
+              for (unsigned int b = 0; b < nc; ++b)
+                for (unsigned int k = 0; k < dim; ++k)
+                  {
+                    double value = 0;
+                    for (unsigned int j = 0; j < dim; ++j)
+                      for (unsigned int l = 0; l < dim; ++l)
+                        value += c.gradients[a][j] * C[i][j][k][l] *
+                                 c.gradients[b][l];
+                    local(a * dim + i, b * dim + k) = V * value;
+                  }
+            }
+        field.matrix.add(indices, local);
+      }
+
+    for (auto &field : fields)
+      {
+        for (const auto i : field.dofs.locally_owned_dofs())
+          field.matrix.add(i, i, 4 / (dt * dt) * field.mass[i]);
+        field.matrix.compress(VectorOperation::add);
+
+        field.control = std::make_unique<SolverControl>(
+          10000, 1e-300);
+        if (parameters.linear_solver == "direct")
+          {
+            field.direct = std::make_unique<TrilinosWrappers::SolverDirect>(
+              *field.control,
+              TrilinosWrappers::SolverDirect::AdditionalData(false,
+                                                             "Amesos_Klu"));
+            field.direct->initialize(field.matrix);
+          }
+        else
+          {
+            field.amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+            TrilinosWrappers::PreconditionAMG::AdditionalData data;
+            data.elliptic              = true;
+            data.higher_order_elements = false;
+            data.smoother_sweeps       = 2;
+            data.aggregation_threshold = 0.02;
+            field.amg->initialize(field.matrix, data);
+          }
+        field.factorised = true;
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::solve_linear(const unsigned int    b,
+                               const Vector<double> &f,
+                               Vector<double> &      x)
+  {
+    BodyField<dim> &field = fields[b];
+    Assert(field.factorised, ExcInternalError());
+    const IndexSet &owned = field.dofs.locally_owned_dofs();
+    x.reinit(f.size());
+    if (f.size() == 0)
+      return;
+
+    TrilinosWrappers::MPI::Vector rhs(owned, mpi_communicator);
+    TrilinosWrappers::MPI::Vector solution(owned, mpi_communicator);
+    for (const auto i : owned)
+      rhs[i] = f[i];
+    rhs.compress(VectorOperation::insert);
+
+    if (parameters.linear_solver == "direct")
+      field.direct->solve(solution, rhs);
+    else
+      {
+        ReductionControl control(10000,
+                                 1e-300,
+                                 parameters.linear_tolerance,
+                                 false,
+                                 false);
+        SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+        cg.solve(field.matrix, solution, rhs, *field.amg);
+      }
+
+    for (const auto i : owned)
+      x[i] = solution[i];
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
+      Utilities::MPI::sum(ArrayView<const double>(x.begin(), x.size()),
+                          mpi_communicator,
+                          ArrayView<double>(x.begin(), x.size()));
+  }
+
+
+
+  template <int dim>
+  std::vector<Vector<double>>
+  Simulator<dim>::velocity_response(const std::vector<Vector<double>> &f)
+  {
+    std::vector<Vector<double>> v(f.size());
+    for (unsigned int b = 0; b < f.size(); ++b)
+      {
+        solve_linear(b, f[b], v[b]);
+        v[b] *= 2 / dt;
+      }
+    return v;
+  }
+
+
+
+  template class Simulator<2>;
+} // namespace mpmcd

@@ -1,0 +1,305 @@
+#include <deal.II/base/mpi.h>
+
+#include <mpmcd/simulator.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mpmcd
+{
+  namespace
+  {
+    /**
+     * Sum @p v over all ranks, in place.
+     */
+    void
+    sum_in_place(std::vector<double> &v, const MPI_Comm comm)
+    {
+      if (Utilities::MPI::n_mpi_processes(comm) > 1 && !v.empty())
+        Utilities::MPI::sum(ArrayView<const double>(v.data(), v.size()),
+                            comm,
+                            ArrayView<double>(v.data(), v.size()));
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::setup_body_dofs()
+  {
+    const unsigned int n = parameters.bodies.size();
+    fields.resize(n);
+
+    // The cells this rank's points occupy, per body.
+    std::vector<std::vector<std::uint64_t>> local(n);
+    for (const auto &particle : particle_handler)
+      {
+        const auto         props = particle.get_properties();
+        const unsigned int b =
+          static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
+        local[b].push_back(
+          grid.cell_index(grid.cell_coordinates(particle.get_location())));
+      }
+    for (auto &cells : local)
+      {
+        std::sort(cells.begin(), cells.end());
+        cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+      }
+
+    // One exchange for all bodies: (body, cell) pairs.
+    std::vector<std::pair<unsigned int, std::uint64_t>> mine;
+    for (unsigned int b = 0; b < n; ++b)
+      for (const auto c : local[b])
+        mine.emplace_back(b, c);
+    std::vector<std::vector<std::uint64_t>> all(n);
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
+      {
+        const auto gathered = Utilities::MPI::all_gather(mpi_communicator, mine);
+        for (const auto &from_rank : gathered)
+          for (const auto &entry : from_rank)
+            all[entry.first].push_back(entry.second);
+      }
+    else
+      all.swap(local);
+
+    for (unsigned int b = 0; b < n; ++b)
+      {
+        BodyField<dim> &field = fields[b];
+        field.dofs.reinit(grid, all[b], mpi_communicator);
+        const unsigned int n_dofs = field.dofs.n_dofs();
+        field.mass.reinit(n_dofs);
+        field.velocity.reinit(n_dofs);
+        field.acceleration.reinit(n_dofs);
+        field.external_force.reinit(n_dofs);
+        field.displacement.reinit(n_dofs);
+        field.residual.reinit(n_dofs);
+        field.contact_force.reinit(n_dofs);
+        field.factorised = false;
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::compute_point_cache()
+  {
+    cache.resize(particle_handler.get_max_local_particle_index());
+    for (const auto &particle : particle_handler)
+      {
+        PointCache<dim> &c     = cache[particle.get_local_index()];
+        const auto       props = particle.get_properties();
+        c.body =
+          static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
+        const auto cell = grid.cell_coordinates(particle.get_location());
+        grid.shape_functions(cell,
+                             particle.get_location(),
+                             c.values,
+                             c.gradients);
+        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+          c.nodes[v] = fields[c.body].dofs.node(grid.node_index(cell, v));
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::particles_to_grid()
+  {
+    using P            = PointProperty<dim>;
+    const unsigned int n = fields.size();
+
+    // One buffer for all bodies: mass, momentum, m a, each per dof.
+    std::vector<unsigned int> offset(n + 1, 0);
+    for (unsigned int b = 0; b < n; ++b)
+      offset[b + 1] = offset[b] + 3 * fields[b].dofs.n_dofs();
+    std::vector<double> buffer(offset[n], 0.);
+
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c     = cache[particle.get_local_index()];
+        const auto             props = particle.get_properties();
+        const double           m     = props[P::mass];
+        const unsigned int     nd    = fields[c.body].dofs.n_dofs();
+        double *const          base  = buffer.data() + offset[c.body];
+        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+          {
+            const double w = c.values[v] * m;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const unsigned int i = c.nodes[v] * dim + d;
+                base[i] += w;
+                base[nd + i] += w * props[P::velocity + d];
+                base[2 * nd + i] += w * props[P::acceleration + d];
+              }
+          }
+      }
+    sum_in_place(buffer, mpi_communicator);
+
+    for (unsigned int b = 0; b < n; ++b)
+      {
+        BodyField<dim> &   field = fields[b];
+        const unsigned int nd    = field.dofs.n_dofs();
+        const double *     base  = buffer.data() + offset[b];
+        for (unsigned int i = 0; i < nd; ++i)
+          {
+            const double m = base[i];
+            field.mass[i]  = m;
+            if (m > 0)
+              {
+                field.velocity[i]     = base[nd + i] / m;
+                field.acceleration[i] = base[2 * nd + i] / m;
+              }
+            field.external_force[i] = m * parameters.gravity[i % dim];
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::grid_to_particles()
+  {
+    using P = PointProperty<dim>;
+
+    // End-of-step nodal accelerations and velocities.
+    std::vector<Vector<double>> new_acceleration(fields.size());
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        BodyField<dim> &field = fields[b];
+        for (const double u : field.displacement)
+          AssertThrow(std::isfinite(u),
+                      ExcMessage("Numerical failure in step " +
+                                 std::to_string(step + 1) + " (t = " +
+                                 std::to_string(time + dt) +
+                                 "): the nodal displacement of body " +
+                                 std::to_string(b) +
+                                 " is not a finite number."));
+        Vector<double> &a = new_acceleration[b];
+        a.reinit(field.displacement.size());
+        for (unsigned int i = 0; i < a.size(); ++i)
+          a[i] = 4 / (dt * dt) * field.displacement[i] -
+                 4 / dt * field.velocity[i] - field.acceleration[i];
+      }
+
+    for (auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c     = cache[particle.get_local_index()];
+        const BodyField<dim> & field = fields[c.body];
+        const Vector<double> & an    = new_acceleration[c.body];
+        auto                   props = particle.get_properties();
+
+        Tensor<1, dim> a, dv, u;
+        Tensor<2, dim> grad_u;
+        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+          {
+            const unsigned int k = c.nodes[v];
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const unsigned int i = k * dim + d;
+                a[d] += c.values[v] * an[i];
+                dv[d] += c.values[v] * (field.acceleration[i] + an[i]);
+                u[d] += c.values[v] * field.displacement[i];
+                for (unsigned int e = 0; e < dim; ++e)
+                  grad_u[d][e] += field.displacement[i] * c.gradients[v][e];
+              }
+          }
+
+        MaterialState<dim> state;
+        state.displacement_gradient = grad_u;
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            state.old_deformation_gradient[d][e] =
+              props[P::deformation_gradient + d * dim + e];
+        for (unsigned int k = 0;
+             k < SymmetricTensor<2, dim>::n_independent_components;
+             ++k)
+          state.old_stress.access_raw_entry(k) = props[P::stress + k];
+        const SymmetricTensor<2, dim> stress =
+          parameters.bodies[c.body].material->stress(state);
+
+        Tensor<2, dim> F =
+          (unit_symmetric_tensor<dim>() + grad_u) *
+          state.old_deformation_gradient;
+        const double J = determinant(F);
+        AssertThrow(J > 0 && std::isfinite(J),
+                    ExcMessage("Numerical failure in step " +
+                               std::to_string(step + 1) + " (t = " +
+                               std::to_string(time + dt) +
+                               "): a material point of body " +
+                               std::to_string(c.body) +
+                               " was inverted (det F = " + std::to_string(J) +
+                               "). Reduce 'Time/Time step' or refine "
+                               "'Grid/Cell size'."));
+
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            props[P::acceleration + d] = a[d];
+            props[P::velocity + d] += dt / 2 * dv[d];
+            for (unsigned int e = 0; e < dim; ++e)
+              props[P::deformation_gradient + d * dim + e] = F[d][e];
+          }
+        for (unsigned int k = 0;
+             k < SymmetricTensor<2, dim>::n_independent_components;
+             ++k)
+          props[P::stress + k] = stress.access_raw_entry(k);
+        props[P::volume] = J * props[P::initial_volume];
+        particle.set_location(particle.get_location() + u);
+      }
+    particle_handler.sort_particles_into_subdomains_and_cells();
+    AssertThrow(particle_handler.n_global_particles() == n_initial_particles,
+                ExcMessage(
+                  "In step " + std::to_string(step + 1) + " (t = " +
+                  std::to_string(time + dt) +
+                  ") material points left the grid: a body reached the "
+                  "edge of the background grid. Enlarge the grid ('Grid/"
+                  "Lower corner', 'Grid/Upper corner') or add walls."));
+
+    // Move the outlines with the displacement of their bodies.
+    const double h = grid.cell_size();
+    for (unsigned int b = 0; b < outlines.size(); ++b)
+      {
+        const BodyField<dim> &field = fields[b];
+        for (auto &marker : outlines[b].markers())
+          {
+            const auto cell = grid.cell_coordinates(marker);
+            std::array<double, BackgroundGrid<dim>::nodes_per_cell>  N;
+            std::array<Tensor<1, dim>, BackgroundGrid<dim>::nodes_per_cell>
+                           grad;
+            grid.shape_functions(cell, marker, N, grad);
+            Tensor<1, dim> u;
+            double         weight = 0;
+            for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell;
+                 ++v)
+              {
+                const unsigned int k = field.dofs.node(grid.node_index(cell, v));
+                if (k == numbers::invalid_unsigned_int)
+                  continue;
+                weight += N[v];
+                for (unsigned int d = 0; d < dim; ++d)
+                  u[d] += N[v] * field.displacement[k * dim + d];
+              }
+            if (weight > 1e-12)
+              marker += u / weight;
+          }
+        outlines[b].refine(h / 2);
+      }
+
+    // Keep the end-of-step nodal velocity for the output.
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        BodyField<dim> &field = fields[b];
+        for (unsigned int i = 0; i < field.velocity.size(); ++i)
+          field.velocity[i] =
+            2 / dt * field.displacement[i] - field.velocity[i];
+        field.acceleration = new_acceleration[b];
+      }
+  }
+
+
+
+  template class Simulator<2>;
+} // namespace mpmcd
