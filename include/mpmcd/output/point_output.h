@@ -1,0 +1,93 @@
+#ifndef mpmcd_output_point_output_h
+#define mpmcd_output_point_output_h
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/point.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mpmcd
+{
+  using namespace dealii;
+
+  /**
+   * A cloud of points with data (material points, or the nodes of the
+   * bodies' meshes), written by each rank as one piece of a parallel VTU
+   * file through deal.II's DataOutInterface.
+   */
+  template <int dim>
+  class PointOutput : public DataOutInterface<0, dim>
+  {
+  public:
+    /**
+     * A field: its name and number of components (1 scalar, dim vector,
+     * dim*dim tensor).
+     */
+    using Field = std::pair<std::string, unsigned int>;
+
+    /**
+     * Start a new cloud with the given fields.
+     */
+    void
+    reinit(const std::vector<Field> &fields);
+
+    /**
+     * Add a point with its data (the fields' components in order).
+     */
+    void
+    add_point(const Point<dim> &point, const std::vector<double> &data);
+
+    /**
+     * Write `<directory>/<base>-NNNNN.<rank>.vtu` on every rank and the
+     * `<base>-NNNNN.pvtu` record on rank 0; returns the record's name
+     * (relative to the directory).
+     */
+    std::string
+    write(const std::string &directory,
+          const std::string &base,
+          const unsigned int index,
+          const MPI_Comm     mpi_communicator) const;
+
+  protected:
+    const std::vector<DataOutBase::Patch<0, dim>> &
+    get_patches() const override;
+
+    std::vector<std::string>
+    get_dataset_names() const override;
+
+    std::vector<
+      std::tuple<unsigned int,
+                 unsigned int,
+                 std::string,
+                 DataComponentInterpretation::DataComponentInterpretation>>
+    get_nonscalar_data_ranges() const override;
+
+  private:
+    std::vector<Field>                      fields;
+    unsigned int                            n_components = 0;
+    std::vector<DataOutBase::Patch<0, dim>> patches;
+  };
+
+
+
+  /**
+   * Write the closed polylines @p outlines (one per body) as a serial VTU
+   * file with a `body_id` point array.
+   */
+  template <int dim>
+  void
+  write_outlines(const std::string &                          filename,
+                 const std::vector<std::vector<Point<dim>>> &outlines);
+
+  /**
+   * Write a `.pvd` record of (time, file) pairs.
+   */
+  void
+  write_pvd(const std::string &                                 filename,
+            const std::vector<std::pair<double, std::string>> &records);
+} // namespace mpmcd
+
+#endif

@@ -1,0 +1,211 @@
+#include <deal.II/base/utilities.h>
+
+#include <mpmcd/output/point_output.h>
+
+#include <fstream>
+#include <iomanip>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  PointOutput<dim>::reinit(const std::vector<Field> &f)
+  {
+    fields       = f;
+    n_components = 0;
+    for (const auto &field : fields)
+      n_components += field.second;
+    patches.clear();
+  }
+
+
+
+  template <int dim>
+  void
+  PointOutput<dim>::add_point(const Point<dim> &         point,
+                              const std::vector<double> &data)
+  {
+    AssertDimension(data.size(), n_components);
+    DataOutBase::Patch<0, dim> patch;
+    patch.vertices[0] = point;
+    patch.patch_index = patches.size();
+    patch.data.reinit(n_components, 1);
+    for (unsigned int i = 0; i < n_components; ++i)
+      patch.data(i, 0) = data[i];
+    patches.push_back(std::move(patch));
+  }
+
+
+
+  template <int dim>
+  const std::vector<DataOutBase::Patch<0, dim>> &
+  PointOutput<dim>::get_patches() const
+  {
+    return patches;
+  }
+
+
+
+  template <int dim>
+  std::vector<std::string>
+  PointOutput<dim>::get_dataset_names() const
+  {
+    std::vector<std::string> names;
+    for (const auto &field : fields)
+      for (unsigned int c = 0; c < field.second; ++c)
+        names.push_back(field.first);
+    return names;
+  }
+
+
+
+  template <int dim>
+  std::vector<
+    std::tuple<unsigned int,
+               unsigned int,
+               std::string,
+               DataComponentInterpretation::DataComponentInterpretation>>
+  PointOutput<dim>::get_nonscalar_data_ranges() const
+  {
+    std::vector<
+      std::tuple<unsigned int,
+                 unsigned int,
+                 std::string,
+                 DataComponentInterpretation::DataComponentInterpretation>>
+                 ranges;
+    unsigned int first = 0;
+    for (const auto &field : fields)
+      {
+        if (field.second == dim)
+          ranges.emplace_back(first,
+                              first + dim - 1,
+                              field.first,
+                              DataComponentInterpretation::component_is_part_of_vector);
+        else if (field.second == dim * dim)
+          ranges.emplace_back(first,
+                              first + dim * dim - 1,
+                              field.first,
+                              DataComponentInterpretation::component_is_part_of_tensor);
+        first += field.second;
+      }
+    return ranges;
+  }
+
+
+
+  template <int dim>
+  std::string
+  PointOutput<dim>::write(const std::string &directory,
+                          const std::string &base,
+                          const unsigned int index,
+                          const MPI_Comm     mpi_communicator) const
+  {
+    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    const std::string stem = base + "-" + Utilities::int_to_string(index, 5);
+
+    std::ofstream piece(directory + "/" + stem + "." +
+                        Utilities::int_to_string(rank, 4) + ".vtu");
+    this->write_vtu(piece);
+    AssertThrow(piece.good(),
+                ExcMessage("Cannot write to the output directory '" +
+                           directory + "'."));
+
+    if (rank == 0)
+      {
+        std::vector<std::string> pieces;
+        for (unsigned int r = 0; r < n_ranks; ++r)
+          pieces.push_back(stem + "." + Utilities::int_to_string(r, 4) +
+                           ".vtu");
+        std::ofstream record(directory + "/" + stem + ".pvtu");
+        this->write_pvtu_record(record, pieces);
+      }
+    return stem + ".pvtu";
+  }
+
+
+
+  template <int dim>
+  void
+  write_outlines(const std::string &                          filename,
+                 const std::vector<std::vector<Point<dim>>> &outlines)
+  {
+    unsigned int n_points = 0;
+    for (const auto &o : outlines)
+      n_points += o.size();
+
+    std::ofstream out(filename);
+    out << std::setprecision(10);
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+           "byte_order=\"LittleEndian\">\n"
+        << "<UnstructuredGrid>\n"
+        << "<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\""
+        << outlines.size() << "\">\n"
+        << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+           "format=\"ascii\">\n";
+    for (const auto &o : outlines)
+      for (const auto &p : o)
+        {
+          for (unsigned int d = 0; d < 3; ++d)
+            out << (d < dim ? p[d] : 0.) << ' ';
+          out << '\n';
+        }
+    out << "</DataArray>\n</Points>\n<Cells>\n"
+        << "<DataArray type=\"Int64\" Name=\"connectivity\" "
+           "format=\"ascii\">\n";
+    unsigned int first = 0;
+    for (const auto &o : outlines)
+      {
+        for (unsigned int i = 0; i < o.size(); ++i)
+          out << first + i << ' ';
+        if (!o.empty())
+          out << first;
+        out << '\n';
+        first += o.size();
+      }
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
+           "format=\"ascii\">\n";
+    unsigned int offset = 0;
+    for (const auto &o : outlines)
+      {
+        offset += o.size() + (o.empty() ? 0 : 1);
+        out << offset << ' ';
+      }
+    out << "\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
+           "format=\"ascii\">\n";
+    for (unsigned int b = 0; b < outlines.size(); ++b)
+      out << "4 ";
+    out << "\n</DataArray>\n</Cells>\n<PointData Scalars=\"body_id\">\n"
+        << "<DataArray type=\"Int32\" Name=\"body_id\" format=\"ascii\">\n";
+    for (unsigned int b = 0; b < outlines.size(); ++b)
+      for (unsigned int i = 0; i < outlines[b].size(); ++i)
+        out << b << ' ';
+    out << "\n</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n"
+        << "</VTKFile>\n";
+    AssertThrow(out.good(),
+                ExcMessage("Cannot write the file '" + filename + "'."));
+  }
+
+
+
+  void
+  write_pvd(const std::string &                                 filename,
+            const std::vector<std::pair<double, std::string>> &records)
+  {
+    std::ofstream out(filename);
+    DataOutBase::write_pvd_record(out, records);
+  }
+
+
+
+  template class PointOutput<2>;
+  template class PointOutput<3>;
+  template void
+  write_outlines(const std::string &,
+                 const std::vector<std::vector<Point<2>>> &);
+  template void
+  write_outlines(const std::string &,
+                 const std::vector<std::vector<Point<3>>> &);
+} // namespace mpmcd
