@@ -95,8 +95,21 @@ main(int argc, char *argv[])
       dealii::ParameterHandler prm;
       Parameters<2>            parameters;
       read_parameters(filename, overrides, prm, parameters);
-      Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
-      simulator.run();
+      // Catch a failure while the simulator still exists, so that its
+      // destruction does not happen during stack unwinding.
+      std::string failure;
+      {
+        Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
+        try
+          {
+            simulator.run();
+          }
+        catch (const std::exception &e)
+          {
+            failure = error_message(e);
+          }
+      }
+      AssertThrow(failure.empty(), dealii::ExcMessage(failure));
     }
   catch (const std::exception &e)
     {

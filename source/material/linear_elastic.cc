@@ -1,6 +1,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <mpmcd/material/linear_elastic.h>
+#include <mpmcd/scene/parameters.h>
 
 #include <cmath>
 
@@ -38,11 +39,11 @@ namespace mpmcd
     AssertThrow(E > 0,
                 ExcMessage("Parameter 'Young's modulus' must be positive, "
                            "but is " +
-                           std::to_string(E) + "."));
+                           format_number(E) + "."));
     AssertThrow(nu > -1 && nu < 0.5,
                 ExcMessage("Parameter 'Poisson's ratio' must lie in "
                            "(-1, 0.5), but is " +
-                           std::to_string(nu) + "."));
+                           format_number(nu) + "."));
     set_moduli(E, nu, prm.get("Plane") == "stress");
   }
 

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 namespace mpmcd
 {
@@ -490,6 +492,16 @@ namespace mpmcd
           space = false;
         }
     return result;
+  }
+
+
+
+  std::string
+  format_number(const double x)
+  {
+    std::ostringstream out;
+    out << std::setprecision(6) << x;
+    return out.str();
   }
 
 

@@ -87,31 +87,28 @@ namespace mpmcd
         if (s < 1e-12)
           s = 0;
 
+        // Where the body has a node on one side only (its points have left
+        // the cell beyond the wall line), that node carries the contact.
         ContactPoint<dim> contact;
-        bool              supported = true;
+        double            total_weight = 0;
         for (unsigned int side = 0; side < 2; ++side)
           {
             const double weight = side == 0 ? 1 - s : s;
-            if (weight == 0)
+            if (weight == 0 || j + side < 0 || j + side > long(grid.n_cells(m)))
               continue;
             std::array<unsigned int, dim> coordinates;
-            coordinates[a] = i;
-            coordinates[m] = j + side;
-            if (coordinates[m] > grid.n_cells(m))
-              {
-                supported = false;
-                break;
-              }
+            coordinates[a]       = i;
+            coordinates[m]       = j + side;
             const unsigned int k = field.dofs.node(grid.node_index(coordinates));
             if (k == numbers::invalid_unsigned_int)
-              {
-                supported = false;
-                break;
-              }
+              continue;
             contact.nodes_a.emplace_back(k, weight);
+            total_weight += weight;
           }
-        if (!supported)
+        if (contact.nodes_a.empty())
           continue;
+        for (auto &node : contact.nodes_a)
+          node.second /= total_weight;
 
         const double gap = outlines[b].nearest_crossing(x, n);
         if (!std::isfinite(gap) || gap > parameters.activation_distance * h)

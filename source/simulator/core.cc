@@ -83,7 +83,7 @@ namespace mpmcd
                           "Body " + std::to_string(b) + " ('" + section +
                           "') overlaps the wall '" + wall.name +
                           "' at the start: its outline lies " +
-                          std::to_string(-(p - wall.point) * wall.normal) +
+                          format_number(-(p - wall.point) * wall.normal) +
                           " m behind the plane. Move the body or the wall "
                           "('Walls/" +
                           wall.name + "/Point') so that they at most touch."));

@@ -120,7 +120,7 @@ namespace mpmcd
       AssertThrow(std::isfinite(value),
                   ExcMessage("Numerical failure in step " +
                              std::to_string(step) + " (t = " +
-                             std::to_string(time) +
+                             format_number(time) +
                              "): the state holds a NaN or infinity."));
     statistics.end_row();
 

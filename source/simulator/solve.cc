@@ -7,9 +7,12 @@
 #include <mpmcd/simulator.h>
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace mpmcd
 {
+
   template <int dim>
   void
   Simulator<dim>::solve_time_step()
@@ -90,7 +93,7 @@ namespace mpmcd
               contact_nodal_forces(b, contact_forces, fields[b].contact_force);
           }
 
-        double norm_square = 0, energy = 0;
+        double norm_square = 0, energy = 0, u_square = 0;
         {
           TimerOutput::Scope t(timer, "3 linear solve");
           for (unsigned int b = 0; b < nb; ++b)
@@ -105,6 +108,7 @@ namespace mpmcd
                 }
               field.displacement += increment[b];
               norm_square += increment[b].norm_sqr();
+              u_square += field.displacement.norm_sqr();
               for (unsigned int i = 0; i < increment[b].size(); ++i)
                 energy += increment[b][i] *
                           (field.residual[i] + field.contact_force[i]);
@@ -112,6 +116,7 @@ namespace mpmcd
         }
         newton_iterations = k;
         if (monitor.add_iteration(std::sqrt(norm_square),
+                                  std::sqrt(u_square),
                                   energy,
                                   contact_converged))
           {
@@ -123,8 +128,8 @@ namespace mpmcd
     AssertThrow(converged,
                 ExcMessage(
                   "Newton's method did not converge in step " +
-                  std::to_string(step + 1) + " (t = " + std::to_string(time) +
-                  " to " + std::to_string(time + dt) + ") within " +
+                  std::to_string(step + 1) + " (t = " + format_number(time) +
+                  " s to " + format_number(time + dt) + " s) within " +
                   std::to_string(parameters.max_newton_iterations) +
                   " iterations ('Solver/Max Newton iterations'). Residual "
                   "history:\n" +

@@ -174,7 +174,7 @@ namespace mpmcd
           AssertThrow(std::isfinite(u),
                       ExcMessage("Numerical failure in step " +
                                  std::to_string(step + 1) + " (t = " +
-                                 std::to_string(time + dt) +
+                                 format_number(time + dt) +
                                  "): the nodal displacement of body " +
                                  std::to_string(b) +
                                  " is not a finite number."));
@@ -228,10 +228,10 @@ namespace mpmcd
         AssertThrow(J > 0 && std::isfinite(J),
                     ExcMessage("Numerical failure in step " +
                                std::to_string(step + 1) + " (t = " +
-                               std::to_string(time + dt) +
+                               format_number(time + dt) +
                                "): a material point of body " +
                                std::to_string(c.body) +
-                               " was inverted (det F = " + std::to_string(J) +
+                               " was inverted (det F = " + format_number(J) +
                                "). Reduce 'Time/Time step' or refine "
                                "'Grid/Cell size'."));
 
@@ -253,7 +253,7 @@ namespace mpmcd
     AssertThrow(particle_handler.n_global_particles() == n_initial_particles,
                 ExcMessage(
                   "In step " + std::to_string(step + 1) + " (t = " +
-                  std::to_string(time + dt) +
+                  format_number(time + dt) +
                   ") material points left the grid: a body reached the "
                   "edge of the background grid. Enlarge the grid ('Grid/"
                   "Lower corner', 'Grid/Upper corner') or add walls."));

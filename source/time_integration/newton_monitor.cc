@@ -22,6 +22,7 @@ namespace mpmcd
 
   bool
   NewtonMonitor::add_iteration(const double increment_norm,
+                               const double displacement_norm,
                                const double energy,
                                const bool   contact_converged)
   {
@@ -32,10 +33,13 @@ namespace mpmcd
     c2.push_back(first_energy > 0 ? std::abs(energy) / first_energy : 0);
     contact.push_back(contact_converged);
 
-    // A step whose first increment vanishes (nothing moves) has converged.
+    if (!contact_converged)
+      return false;
+    if (increment_norm <= 1e-13 * displacement_norm || max_increment == 0)
+      return true;
     if (c1.size() == 1)
-      return max_increment == 0 && contact_converged;
-    return c1.back() < eps1 && c2.back() < eps2 && contact_converged;
+      return false;
+    return c1.back() < eps1 && c2.back() < eps2;
   }
 
 

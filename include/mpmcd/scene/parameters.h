@@ -173,6 +173,12 @@ namespace mpmcd
    */
   std::string
   error_message(const std::exception &e);
+
+  /**
+   * A number for a message, with six significant digits.
+   */
+  std::string
+  format_number(const double x);
 } // namespace mpmcd
 
 #endif

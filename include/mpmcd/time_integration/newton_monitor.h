@@ -22,12 +22,16 @@ namespace mpmcd
     reset(const double eps1, const double eps2);
 
     /**
-     * Record iteration k's increment norm and energy du_k . R_k, and whether
-     * the contact solve of the iteration converged. Returns whether the
-     * step has converged.
+     * Record iteration k's increment norm, the norm of the displacement it
+     * updates, the energy du_k . R_k, and whether the contact solve of the
+     * iteration converged. Returns whether the step has converged: C1 and
+     * C2 hold, or the increment is at the round-off level of the
+     * displacement (then the ratios of C1 and C2 compare round-off with
+     * round-off and say nothing).
      */
     bool
     add_iteration(const double increment_norm,
+                  const double displacement_norm,
                   const double energy,
                   const bool   contact_converged);
 
