@@ -17,7 +17,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace mpmcd_tests
 {
@@ -98,5 +101,77 @@ namespace mpmcd_tests
                                 parameters);
   }
 } // namespace mpmcd_tests
+
+
+namespace mpmcd_tests
+{
+  /**
+   * Johnson's force per unit length F of an elastic cylinder of radius R
+   * pressed between two rigid plates, for the displacement d of its centre
+   * relative to one plate: 2d = (4F/(pi E*)) (ln(4R/a) - 1/2), a^2 = 4FR/(pi
+   * E*). Solved by bisection on ln F.
+   */
+  inline double
+  johnson_force(const double d, const double R, const double E_star)
+  {
+    const auto displacement = [&](const double F) {
+      const double a = std::sqrt(4 * F * R / (M_PI * E_star));
+      return 2 * F / (M_PI * E_star) * (std::log(4 * R / a) - 0.5);
+    };
+    double lo = std::log(1e-12 * E_star * R), hi = std::log(0.5 * E_star * R);
+    for (unsigned int i = 0; i < 200; ++i)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (displacement(std::exp(mid)) < d ? lo : hi) = mid;
+      }
+    return std::exp(0.5 * (lo + hi));
+  }
+
+  /**
+   * Run the scene file @p filename with @p overrides (plus silenced output
+   * into "run") to its end and return its statistics.
+   */
+  inline mpmcd::Statistics
+  run_scene(const std::string &                                     filename,
+            std::vector<std::pair<std::string, std::string>> overrides)
+  {
+    overrides.emplace_back("Output/Directory", "run");
+    overrides.emplace_back("Output/Progress", "false");
+    overrides.emplace_back("Output/Timer summary", "false");
+    overrides.emplace_back("Output/Interval", "0");
+    ParameterHandler         prm;
+    mpmcd::Parameters<2>     parameters;
+    mpmcd::read_parameters<2>(filename, overrides, prm, parameters);
+    mpmcd::Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
+    simulator.run();
+    return simulator.get_statistics();
+  }
+
+  /**
+   * Linear interpolation of column @p y at the first crossing of column
+   * value @p x0 in column @p x (which grows).
+   */
+  inline double
+  value_at(const mpmcd::Statistics &s,
+           const std::string &      x,
+           const double             x0,
+           const std::string &      y,
+           const double             x_scale = 1,
+           const double             y_scale = 1)
+  {
+    for (unsigned int r = 1; r < s.n_rows(); ++r)
+      {
+        const double xa = x_scale * s.get(x, r - 1), xb = x_scale * s.get(x, r);
+        if (xb >= x0 && xa < x0)
+          {
+            const double t = (x0 - xa) / (xb - xa);
+            return y_scale * ((1 - t) * s.get(y, r - 1) + t * s.get(y, r));
+          }
+      }
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+} // namespace mpmcd_tests
+
+using namespace dealii;
 
 #endif

@@ -278,8 +278,8 @@ namespace mpmcd
           field.matrix.add(i, i, 4 / (dt * dt) * field.mass[i]);
         field.matrix.compress(VectorOperation::add);
 
-        field.control = std::make_unique<SolverControl>(
-          10000, 1e-300);
+        field.control =
+          std::make_unique<SolverControl>(10000, 1e-300, false, false);
         if (parameters.linear_solver == "direct")
           {
             field.direct = std::make_unique<TrilinosWrappers::SolverDirect>(
