@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace mpmcd
 {
@@ -105,7 +106,6 @@ namespace mpmcd
 
     std::vector<Point<dim>>          positions;
     std::vector<std::vector<double>> properties;
-    const bool root = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
 
     outlines.resize(parameters.bodies.size());
     body_initial_mass.assign(parameters.bodies.size(), 0.);
@@ -125,8 +125,6 @@ namespace mpmcd
         for (const auto &seed : seeds)
           {
             body_initial_mass[b] += body.density * seed.volume;
-            if (!root)
-              continue;
             std::vector<double> prop(P::n_properties, 0.);
             prop[P::mass]           = body.density * seed.volume;
             prop[P::volume]         = seed.volume;
@@ -143,17 +141,34 @@ namespace mpmcd
         outlines[b].reinit(shape->outline(h / 4));
       }
 
-    const auto local_boxes = GridTools::compute_mesh_predicate_bounding_box(
-      grid.get_triangulation(), IteratorFilters::LocallyOwnedCell());
-    const auto global_boxes =
-      Utilities::MPI::all_gather(mpi_communicator, local_boxes);
-    std::vector<types::particle_index> ids(positions.size());
-    for (unsigned int i = 0; i < ids.size(); ++i)
-      ids[i] = i;
-    particle_handler.insert_global_particles(positions,
-                                             global_boxes,
-                                             properties,
-                                             ids);
+    // Every rank seeds every body the same way and inserts the points that
+    // lie in its own cells (found arithmetically on the uniform grid).
+    std::map<std::uint64_t,
+             typename Triangulation<dim>::active_cell_iterator>
+      owned_cells;
+    for (const auto &cell : grid.get_triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        owned_cells.emplace(grid.cell_index(
+                              grid.cell_coordinates(cell->center())),
+                            cell);
+    for (unsigned int i = 0; i < positions.size(); ++i)
+      {
+        const auto it =
+          owned_cells.find(grid.cell_index(grid.cell_coordinates(positions[i])));
+        if (it == owned_cells.end())
+          continue;
+        const Point<dim> reference =
+          grid.get_mapping().transform_real_to_unit_cell(it->second,
+                                                         positions[i]);
+        particle_handler.insert_particle(positions[i],
+                                         reference,
+                                         i,
+                                         it->second,
+                                         ArrayView<const double>(
+                                           properties[i].data(),
+                                           properties[i].size()));
+      }
+    particle_handler.update_cached_numbers();
     n_initial_particles = particle_handler.n_global_particles();
     AssertThrow(n_initial_particles > 0,
                 ExcMessage("The bodies have no material points: is 'Grid/"
