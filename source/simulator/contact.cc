@@ -87,28 +87,56 @@ namespace mpmcd
         if (s < 1e-12)
           s = 0;
 
-        // Where the body has a node on one side only (its points have left
-        // the cell beyond the wall line), that node carries the contact.
+        // The velocity at the wall line, interpolated between the nodes on
+        // either side. Where the body has no node beyond the line (its points
+        // have left that cell), the missing node's velocity is extrapolated
+        // linearly from the next two nodes on the body's side, so that the
+        // constraint does not jump when points cross a grid row.
+        const auto body_node = [&](const long row) {
+          if (row < 0 || row > long(grid.n_cells(m)))
+            return numbers::invalid_unsigned_int;
+          std::array<unsigned int, dim> coordinates;
+          coordinates[a] = i;
+          coordinates[m] = row;
+          return field.dofs.node(grid.node_index(coordinates));
+        };
+        // Rows on the body's side of the line and beyond it.
+        const int    inward = n[m] > 0 ? 1 : -1;
+        const long   near_row = inward > 0 ? j + 1 : j;
+        const long   far_row  = inward > 0 ? j : j + 1;
+        const double w_near   = inward > 0 ? s : 1 - s;
+        const double w_far    = 1 - w_near;
+
         ContactPoint<dim> contact;
-        double            total_weight = 0;
-        for (unsigned int side = 0; side < 2; ++side)
+        const unsigned int k_near = body_node(near_row);
+        const unsigned int k_far  = body_node(far_row);
+        if (w_far == 0 || (k_far != numbers::invalid_unsigned_int &&
+                           k_near != numbers::invalid_unsigned_int))
           {
-            const double weight = side == 0 ? 1 - s : s;
-            if (weight == 0 || j + side < 0 || j + side > long(grid.n_cells(m)))
-              continue;
-            std::array<unsigned int, dim> coordinates;
-            coordinates[a]       = i;
-            coordinates[m]       = j + side;
-            const unsigned int k = field.dofs.node(grid.node_index(coordinates));
-            if (k == numbers::invalid_unsigned_int)
-              continue;
-            contact.nodes_a.emplace_back(k, weight);
-            total_weight += weight;
+            if (w_near > 0)
+              {
+                if (k_near == numbers::invalid_unsigned_int)
+                  continue;
+                contact.nodes_a.emplace_back(k_near, w_near);
+              }
+            if (w_far > 0)
+              contact.nodes_a.emplace_back(k_far, w_far);
           }
-        if (contact.nodes_a.empty())
+        else if (k_near != numbers::invalid_unsigned_int)
+          {
+            const unsigned int k_next = body_node(near_row + inward);
+            if (k_next != numbers::invalid_unsigned_int)
+              {
+                contact.nodes_a.emplace_back(k_near, w_near + 2 * w_far);
+                contact.nodes_a.emplace_back(k_next, -w_far);
+              }
+            else
+              contact.nodes_a.emplace_back(k_near, 1.);
+          }
+        else if (k_far != numbers::invalid_unsigned_int && w_near == 0)
+          contact.nodes_a.emplace_back(k_far, 1.);
+        else
           continue;
-        for (auto &node : contact.nodes_a)
-          node.second /= total_weight;
 
         const double gap = outlines[b].nearest_crossing(x, n);
         if (!std::isfinite(gap) || gap > parameters.activation_distance * h)
