@@ -113,12 +113,14 @@ namespace mpmcd
   {
     /** The body. */
     unsigned int body;
-    /** Compact node indices of the cell's nodes in the body's field. */
-    std::array<unsigned int, BackgroundGrid<dim>::nodes_per_cell> nodes;
+    /** Number of nodes the point's shape functions reach. */
+    unsigned int n_nodes;
+    /** Compact indices of those nodes in the body's field. */
+    std::array<unsigned int, BackgroundGrid<dim>::max_support> nodes;
     /** Shape values. */
-    std::array<double, BackgroundGrid<dim>::nodes_per_cell> values;
+    std::array<double, BackgroundGrid<dim>::max_support> values;
     /** Shape gradients. */
-    std::array<Tensor<1, dim>, BackgroundGrid<dim>::nodes_per_cell> gradients;
+    std::array<Tensor<1, dim>, BackgroundGrid<dim>::max_support> gradients;
     /** Trial stress of the current Newton iterate. */
     SymmetricTensor<2, dim> trial_stress;
     /** Displacement gradient of the current Newton iterate. */
@@ -242,6 +244,13 @@ namespace mpmcd
     /** @name Phase 1-3 of a step: the bodies' own meshes and the transfer
      * of the points to the grid */
     /** @{ */
+
+    /**
+     * Half width of the domain of body @p b's points for the shape
+     * functions (0 for linear shape functions).
+     */
+    double
+    point_half_width(const unsigned int b) const;
 
     /**
      * Rebuild every body's compact node numbering from its points.

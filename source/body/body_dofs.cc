@@ -26,6 +26,17 @@ namespace mpmcd
         for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
           nodes.push_back(grid.node_index(coordinates, v));
       }
+    reinit_from_nodes(std::vector<NodeIndex>(nodes), mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  BodyDofs<dim>::reinit_from_nodes(const std::vector<NodeIndex> &all_nodes,
+                                   const MPI_Comm mpi_communicator)
+  {
+    nodes = all_nodes;
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
 
@@ -114,23 +125,50 @@ namespace mpmcd
   template <int dim>
   void
   BodyDofs<dim>::make_sparsity_pattern(const BackgroundGrid<dim> &grid,
-                                       DynamicSparsityPattern &   dsp) const
+                                       DynamicSparsityPattern &   dsp,
+                                       const unsigned int         reach) const
   {
     dsp.reinit(n_dofs(), n_dofs(), owned);
-    constexpr unsigned int nc = BackgroundGrid<dim>::nodes_per_cell;
-    std::vector<types::global_dof_index> dofs(nc * dim);
-    for (const auto c : occupied_cells)
+    const int                            r = reach;
+    std::vector<types::global_dof_index> columns;
+    for (unsigned int k = 0; k < n_nodes(); ++k)
       {
-        const auto coordinates = grid.cell_coordinates(c);
-        for (unsigned int v = 0; v < nc; ++v)
+        if (!owned.is_element(k * dim))
+          continue;
+        const auto center = grid.node_coordinates(nodes[k]);
+        columns.clear();
+        std::array<int, dim> offset;
+        offset.fill(-r);
+        while (true)
           {
-            const unsigned int k = node(grid.node_index(coordinates, v));
+            std::array<unsigned int, dim> c;
+            bool                          inside = true;
             for (unsigned int d = 0; d < dim; ++d)
-              dofs[v * dim + d] = k * dim + d;
+              {
+                const long x = long(center[d]) + offset[d];
+                inside = inside && x >= 0 && x <= long(grid.n_cells(d));
+                c[d]   = x;
+              }
+            if (inside)
+              {
+                const unsigned int j = node(grid.node_index(c));
+                if (j != numbers::invalid_unsigned_int)
+                  for (unsigned int e = 0; e < dim; ++e)
+                    columns.push_back(j * dim + e);
+              }
+            unsigned int d = 0;
+            for (; d < dim; ++d)
+              {
+                if (++offset[d] <= r)
+                  break;
+                offset[d] = -r;
+              }
+            if (d == dim)
+              break;
           }
-        for (const auto i : dofs)
-          if (owned.is_element(i))
-            dsp.add_entries(i, dofs.begin(), dofs.end());
+        std::sort(columns.begin(), columns.end());
+        for (unsigned int e = 0; e < dim; ++e)
+          dsp.add_entries(k * dim + e, columns.begin(), columns.end(), true);
       }
   }
 

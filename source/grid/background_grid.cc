@@ -264,6 +264,133 @@ namespace mpmcd
 
 
 
+  namespace
+  {
+    /**
+     * The 1D uGIMP weight and its derivative for a point at distance xi from
+     * a node (xi = x_p - x_i), cell size h, half width lp > 0.
+     */
+    void
+    gimp_1d(const double xi,
+            const double h,
+            const double lp,
+            double &     value,
+            double &     derivative)
+    {
+      const double a = std::abs(xi);
+      const double s = xi >= 0 ? 1. : -1.;
+      if (a < lp)
+        {
+          value      = 1 - (xi * xi + lp * lp) / (2 * h * lp);
+          derivative = -xi / (h * lp);
+        }
+      else if (a <= h - lp)
+        {
+          value      = 1 - a / h;
+          derivative = -s / h;
+        }
+      else if (a < h + lp)
+        {
+          value      = (h + lp - a) * (h + lp - a) / (4 * h * lp);
+          derivative = -s * (h + lp - a) / (2 * h * lp);
+        }
+      else
+        value = derivative = 0;
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  unsigned int
+  BackgroundGrid<dim>::point_support(
+    const Point<dim> &                       p,
+    const double                             lp,
+    std::array<NodeIndex, max_support> &     nodes,
+    std::array<double, max_support> &        values,
+    std::array<Tensor<1, dim>, max_support> &gradients) const
+  {
+    if (lp == 0)
+      {
+        const auto                                 c = cell_coordinates(p);
+        std::array<double, nodes_per_cell>         N;
+        std::array<Tensor<1, dim>, nodes_per_cell> G;
+        shape_functions(c, p, N, G);
+        for (unsigned int v = 0; v < nodes_per_cell; ++v)
+          {
+            nodes[v]     = node_index(c, v);
+            values[v]    = N[v];
+            gradients[v] = G[v];
+          }
+        return nodes_per_cell;
+      }
+
+    // Per direction, the nodes within h + lp and their 1D weights.
+    std::array<std::array<unsigned int, 3>, dim> index;
+    std::array<std::array<double, 3>, dim>       w, dw;
+    std::array<unsigned int, dim>                count;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double x     = (p[d] - lower[d]) / h;
+        const long   first = std::max<long>(0, std::floor(x - lp / h));
+        const long   last  = std::min<long>(cells_per_direction[d],
+                                           std::floor(x + lp / h) + 1);
+        count[d]           = 0;
+        for (long i = first; i <= last && count[d] < 3; ++i)
+          {
+            double value, derivative;
+            gimp_1d(p[d] - (lower[d] + i * h), h, lp, value, derivative);
+            // Weights below 1e-14 are dropped: a node that only round-off
+            // puts into the support would carry no mass and no stiffness.
+            if (value <= 1e-14)
+              continue;
+            index[d][count[d]] = i;
+            w[d][count[d]]     = value;
+            dw[d][count[d]]    = derivative;
+            ++count[d];
+          }
+      }
+
+    unsigned int n = 0;
+    std::array<unsigned int, dim> k{};
+    while (true)
+      {
+        std::array<unsigned int, dim> coordinates;
+        double                        value = 1;
+        Tensor<1, dim>                gradient;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            coordinates[d] = index[d][k[d]];
+            value *= w[d][k[d]];
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            double g = dw[d][k[d]];
+            for (unsigned int e = 0; e < dim; ++e)
+              if (e != d)
+                g *= w[e][k[e]];
+            gradient[d] = g;
+          }
+        nodes[n]     = node_index(coordinates);
+        values[n]    = value;
+        gradients[n] = gradient;
+        ++n;
+
+        unsigned int d = 0;
+        for (; d < dim; ++d)
+          {
+            if (++k[d] < count[d])
+              break;
+            k[d] = 0;
+          }
+        if (d == dim)
+          break;
+      }
+    return n;
+  }
+
+
+
   template class BackgroundGrid<2>;
   template class BackgroundGrid<3>;
 } // namespace mpmcd

@@ -109,6 +109,17 @@ namespace mpmcd
                         vector_pattern<dim>(),
                         "Upper corner of the background grid [m]; moved up "
                         "to a whole number of cells.");
+      prm.declare_entry(
+        "Shape functions",
+        "gimp",
+        Patterns::Selection("linear|gimp"),
+        "How material points see the grid: 'linear', the Q1 functions of "
+        "the cell a point is in (the paper's MPM); 'gimp', the Q1 functions "
+        "averaged over the point's square domain (uGIMP, half width "
+        "h/(2 n) for n points per cell and direction), which reach 3 nodes "
+        "per direction and do not jump when a point crosses a grid line "
+        "(the default: it removes the force jumps of the cell-crossing "
+        "error, see doc/design.md).");
     }
     prm.leave_subsection();
 
@@ -321,6 +332,7 @@ namespace mpmcd
     const std::string cell_size_text = prm.get("Cell size");
     grid_lower = Point<dim>(get_vector<dim>(prm, "Lower corner"));
     grid_upper = Point<dim>(get_vector<dim>(prm, "Upper corner"));
+    shape_functions = prm.get("Shape functions");
     prm.leave_subsection();
     require(cell_size > 0,
             "Parameter 'Grid/Cell size' must be positive, but is " +

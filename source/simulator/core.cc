@@ -132,7 +132,10 @@ namespace mpmcd
             prop[P::body_id]        = b;
             for (unsigned int d = 0; d < dim; ++d)
               {
-                prop[P::velocity + d]                     = body.velocity[d];
+                prop[P::velocity + d] = body.velocity[d];
+                // The initial acceleration of the stress-free state, so that
+                // the trapezoidal rule starts consistently.
+                prop[P::acceleration + d] = parameters.gravity[d];
                 prop[P::deformation_gradient + d * dim + d] = 1;
               }
             positions.push_back(seed.location);

@@ -166,7 +166,7 @@ namespace mpmcd
         const auto            props = particle.get_properties();
 
         Tensor<2, dim> grad_u;
-        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
           for (unsigned int d = 0; d < dim; ++d)
             {
               const double u = field.displacement[c.nodes[v] * dim + d];
@@ -188,7 +188,7 @@ namespace mpmcd
 
         const double  V    = props[P::volume];
         double *const base = buffer.data() + offset[c.body];
-        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
             const Tensor<1, dim> f = -V * (c.trial_stress * c.gradients[v]);
             for (unsigned int d = 0; d < dim; ++d)
@@ -223,24 +223,26 @@ namespace mpmcd
   Simulator<dim>::assemble_and_factorise_tangent()
   {
     using P              = PointProperty<dim>;
-    constexpr unsigned int nc  = BackgroundGrid<dim>::nodes_per_cell;
-    constexpr unsigned int ndc = nc * dim;
+    const unsigned int reach = parameters.shape_functions == "gimp" ? 2 : 1;
 
     for (auto &field : fields)
       {
         DynamicSparsityPattern dsp;
-        field.dofs.make_sparsity_pattern(grid, dsp);
+        field.dofs.make_sparsity_pattern(grid, dsp, reach);
         field.matrix.reinit(field.dofs.locally_owned_dofs(),
                             field.dofs.locally_owned_dofs(),
                             dsp,
                             mpi_communicator);
       }
 
-    FullMatrix<double>                   local(ndc, ndc);
-    std::vector<types::global_dof_index> indices(ndc);
+    FullMatrix<double>                   local;
+    std::vector<types::global_dof_index> indices;
     for (const auto &particle : particle_handler)
       {
         const PointCache<dim> &c     = cache[particle.get_local_index()];
+        const unsigned int     nc    = c.n_nodes;
+        local.reinit(nc * dim, nc * dim);
+        indices.resize(nc * dim);
         BodyField<dim> &       field = fields[c.body];
         const auto             props = particle.get_properties();
 

@@ -25,34 +25,53 @@ namespace mpmcd
 
 
   template <int dim>
+  double
+  Simulator<dim>::point_half_width(const unsigned int b) const
+  {
+    return parameters.shape_functions == "gimp" ?
+             grid.cell_size() /
+               (2. * parameters.bodies[b].points_per_direction) :
+             0.;
+  }
+
+
+
+  template <int dim>
   void
   Simulator<dim>::setup_body_dofs()
   {
     const unsigned int n = parameters.bodies.size();
     fields.resize(n);
 
-    // The cells this rank's points occupy, per body.
-    std::vector<std::vector<std::uint64_t>> local(n);
+    // The nodes this rank's points reach, per body.
+    std::vector<std::vector<NodeIndex>> local(n);
+    std::array<NodeIndex, BackgroundGrid<dim>::max_support>      nodes;
+    std::array<double, BackgroundGrid<dim>::max_support>         values;
+    std::array<Tensor<1, dim>, BackgroundGrid<dim>::max_support> gradients;
     for (const auto &particle : particle_handler)
       {
         const auto         props = particle.get_properties();
         const unsigned int b =
           static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
-        local[b].push_back(
-          grid.cell_index(grid.cell_coordinates(particle.get_location())));
+        const unsigned int k = grid.point_support(particle.get_location(),
+                                                  point_half_width(b),
+                                                  nodes,
+                                                  values,
+                                                  gradients);
+        local[b].insert(local[b].end(), nodes.begin(), nodes.begin() + k);
       }
-    for (auto &cells : local)
+    for (auto &v : local)
       {
-        std::sort(cells.begin(), cells.end());
-        cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+        std::sort(v.begin(), v.end());
+        v.erase(std::unique(v.begin(), v.end()), v.end());
       }
 
-    // One exchange for all bodies: (body, cell) pairs.
-    std::vector<std::pair<unsigned int, std::uint64_t>> mine;
+    // One exchange for all bodies: (body, node) pairs.
+    std::vector<std::pair<unsigned int, NodeIndex>> mine;
     for (unsigned int b = 0; b < n; ++b)
-      for (const auto c : local[b])
-        mine.emplace_back(b, c);
-    std::vector<std::vector<std::uint64_t>> all(n);
+      for (const auto k : local[b])
+        mine.emplace_back(b, k);
+    std::vector<std::vector<NodeIndex>> all(n);
     if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
       {
         const auto gathered = Utilities::MPI::all_gather(mpi_communicator, mine);
@@ -66,7 +85,7 @@ namespace mpmcd
     for (unsigned int b = 0; b < n; ++b)
       {
         BodyField<dim> &field = fields[b];
-        field.dofs.reinit(grid, all[b], mpi_communicator);
+        field.dofs.reinit_from_nodes(all[b], mpi_communicator);
         const unsigned int n_dofs = field.dofs.n_dofs();
         field.mass.reinit(n_dofs);
         field.velocity.reinit(n_dofs);
@@ -92,13 +111,18 @@ namespace mpmcd
         const auto       props = particle.get_properties();
         c.body =
           static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
-        const auto cell = grid.cell_coordinates(particle.get_location());
-        grid.shape_functions(cell,
-                             particle.get_location(),
-                             c.values,
-                             c.gradients);
-        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
-          c.nodes[v] = fields[c.body].dofs.node(grid.node_index(cell, v));
+        std::array<NodeIndex, BackgroundGrid<dim>::max_support> nodes;
+        c.n_nodes = grid.point_support(particle.get_location(),
+                                       point_half_width(c.body),
+                                       nodes,
+                                       c.values,
+                                       c.gradients);
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          {
+            c.nodes[v] = fields[c.body].dofs.node(nodes[v]);
+            Assert(c.nodes[v] != numbers::invalid_unsigned_int,
+                   ExcInternalError());
+          }
       }
   }
 
@@ -124,7 +148,7 @@ namespace mpmcd
         const double           m     = props[P::mass];
         const unsigned int     nd    = fields[c.body].dofs.n_dofs();
         double *const          base  = buffer.data() + offset[c.body];
-        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
             const double w = c.values[v] * m;
             for (unsigned int d = 0; d < dim; ++d)
@@ -194,7 +218,7 @@ namespace mpmcd
 
         Tensor<1, dim> a, dv, u;
         Tensor<2, dim> grad_u;
-        for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
             const unsigned int k = c.nodes[v];
             for (unsigned int d = 0; d < dim; ++d)

@@ -1,5 +1,6 @@
 // A disk resting on a wall under gravity, at dt = 1 us, 10 us and 100 us
-// (up to 200 times the elastic limit h/c): the time-averaged wall force
+// (up to 200 times the elastic limit h/c), over 4 ms or 400 steps: the wall force
+// averaged over the second half of the run
 // equals the weight within 0.5%, and the centre does not sink (drift below
 // 1e-3 h over the run). A contact that behaved like a dashpot at large steps
 // would let the disk sink.
@@ -18,7 +19,7 @@ main(int argc, char *argv[])
     {
       const std::string prm = R"(
 subsection Time
-  set End time  = 4e-3
+  set End time  = )" + mpmcd::format_number(std::max(4e-3, 400 * dt)) + R"(
   set Time step = )" + mpmcd::format_number(dt) + R"(
 end
 subsection Grid
@@ -55,7 +56,8 @@ end
       const mpmcd::Statistics &s = simulator.get_statistics();
 
       // Average over the second half of the run (the trapezoidal rule does
-      // not damp the elastic oscillation started by switching gravity on).
+      // not damp the elastic oscillation of the disk, which starts
+      // stress-free and sags onto the wall).
       const unsigned int n = s.n_rows();
       double             force = 0, drift = 0;
       unsigned int       count = 0;
@@ -65,6 +67,8 @@ end
       for (unsigned int r = 0; r < n; ++r)
         drift = std::max(drift,
                          std::abs(s.get("body_0_cy", r) - s.get("body_0_cy", 0)));
+      std::cerr << dt << " force/weight - 1 = " << -force / weight - 1
+                << ", drift/h = " << drift / h << std::endl;
       deallog << "dt = " << dt << std::endl;
       mpmcd_tests::check("  wall force = weight within 0.5%",
                          std::abs(-force / weight - 1) < 0.005);

@@ -1,5 +1,5 @@
 // Hertz contact of one disk between two plates in plane strain at
-// xi = 0.025 and the paper's dt = 0.1 us: the plate force F(d) is within 5% of Johnson's law for
+// xi = 0.025 and dt = 1 us (GIMP shape functions): the plate force F(d) is within 5% of Johnson's law for
 // 0.005 R <= d <= 0.02 R, no material point passes a plate, and the run
 // needs few Newton iterations.
 
@@ -11,7 +11,7 @@ main(int argc, char *argv[])
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                         log(false, 3);
   const std::string                        plane = "strain";
-  const mpmcd::Statistics s = hertz::run(plane, 0.025, 1e-7, 0.0211);
+  const mpmcd::Statistics s = hertz::run(plane, 0.025, 1e-6, 0.0211);
 
   for (const double f : {0.005, 0.01, 0.015, 0.02})
     {

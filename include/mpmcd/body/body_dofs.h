@@ -36,6 +36,14 @@ namespace mpmcd
            const MPI_Comm                      mpi_communicator);
 
     /**
+     * Rebuild from the nodes that the body's points reach, gathered from
+     * all ranks (duplicates allowed). The cells() are then left empty.
+     */
+    void
+    reinit_from_nodes(const std::vector<NodeIndex> &all_nodes,
+                      const MPI_Comm                mpi_communicator);
+
+    /**
      * Number of nodes of the body.
      */
     unsigned int
@@ -79,11 +87,15 @@ namespace mpmcd
     locally_owned_dofs() const;
 
     /**
-     * The coupling of the dofs through the occupied cells.
+     * The coupling of the dofs: every pair of the body's nodes at most
+     * @p reach nodes apart in each direction (1 for Q1 shape functions,
+     * whose points couple the nodes of one cell; 2 for GIMP, whose points
+     * reach 3 nodes per direction).
      */
     void
     make_sparsity_pattern(const BackgroundGrid<dim> &grid,
-                          DynamicSparsityPattern &   dsp) const;
+                          DynamicSparsityPattern &   dsp,
+                          const unsigned int         reach = 1) const;
 
   private:
     std::vector<std::uint64_t> occupied_cells;

@@ -42,6 +42,14 @@ namespace mpmcd
     static constexpr unsigned int nodes_per_cell = 1u << dim;
 
     /**
+     * Largest number of nodes that a material point's shape functions reach:
+     * 3 per direction with GIMP, 2 with linear (Q1) shape functions.
+     */
+    static constexpr unsigned int max_support = dim == 1 ? 3 :
+                                                dim == 2 ? 9 :
+                                                           27;
+
+    /**
      * Create the grid covering the box [lower, upper] with cells of size
      * @p cell_size; the upper corner is moved up to a whole number of cells.
      */
@@ -166,6 +174,23 @@ namespace mpmcd
                     const Point<dim> &                          p,
                     std::array<double, nodes_per_cell> &        values,
                     std::array<Tensor<1, dim>, nodes_per_cell> &gradients) const;
+
+    /**
+     * The nodes that the shape functions of a material point at @p p reach,
+     * with the values and gradients there; returns their number. With
+     * @p half_width = 0 these are the Q1 functions of the cell that contains
+     * @p p (its 2^dim nodes). With @p half_width = lp > 0 they are the uGIMP
+     * functions (Bardenhagen and Kober 2004) of a point whose domain is the
+     * square [p - lp, p + lp]^dim: the Q1 functions averaged over the
+     * domain, which are C1 in p and so do not jump when a point crosses a
+     * grid line.
+     */
+    unsigned int
+    point_support(const Point<dim> &                       p,
+                  const double                             half_width,
+                  std::array<NodeIndex, max_support> &     nodes,
+                  std::array<double, max_support> &        values,
+                  std::array<Tensor<1, dim>, max_support> &gradients) const;
 
   private:
     parallel::distributed::Triangulation<dim> triangulation;

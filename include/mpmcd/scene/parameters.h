@@ -103,6 +103,8 @@ namespace mpmcd
     Point<dim> grid_lower;
     /** Upper corner of the grid. */
     Point<dim> grid_upper;
+    /** "linear" (Q1) or "gimp" shape functions for the points. */
+    std::string shape_functions;
 
     /** eps1 of criterion C1. */
     double displacement_tolerance;
