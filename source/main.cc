@@ -1,8 +1,8 @@
-#include <deal.II/base/mpi.h>
-#include <deal.II/base/parameter_handler.h>
-
 #include <mpmcd/scene/parameters.h>
 #include <mpmcd/simulator.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
 
 #include <iostream>
 #include <string>
@@ -29,7 +29,8 @@ main(int argc, char *argv[])
 {
   using namespace mpmcd;
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  const bool                               root =
+    dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
   try
     {
@@ -78,8 +79,7 @@ main(int argc, char *argv[])
           else if (!arg.empty() && arg[0] == '-')
             AssertThrow(false,
                         dealii::ExcMessage("Unknown option '" + arg +
-                                           "'; see mpmcd --help."))
-          else
+                                           "'; see mpmcd --help.")) else
             {
               AssertThrow(filename.empty(),
                           dealii::ExcMessage("More than one parameter file "

@@ -5,13 +5,13 @@
 // every test writes what it checks to deallog, which goes to the file
 // "output" that the test suite compares with <name>.output by numdiff.
 
+#include <mpmcd/scene/parameters.h>
+#include <mpmcd/simulator.h>
+
 #include <deal.II/base/logstream.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
-
-#include <mpmcd/scene/parameters.h>
-#include <mpmcd/simulator.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -81,10 +81,10 @@ namespace mpmcd_tests
    */
   template <int dim>
   void
-  read_scene(const std::string &   prm_text,
-             ParameterHandler &    prm,
+  read_scene(const std::string      &prm_text,
+             ParameterHandler       &prm,
              mpmcd::Parameters<dim> &parameters,
-             const std::string &   output_directory = "run")
+             const std::string      &output_directory = "run")
   {
     const std::string filename = "scene.prm";
     if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
@@ -121,7 +121,7 @@ namespace mpmcd_tests
     double lo = std::log(1e-12 * E_star * R), hi = std::log(0.5 * E_star * R);
     for (unsigned int i = 0; i < 200; ++i)
       {
-        const double mid = 0.5 * (lo + hi);
+        const double mid                            = 0.5 * (lo + hi);
         (displacement(std::exp(mid)) < d ? lo : hi) = mid;
       }
     return std::exp(0.5 * (lo + hi));
@@ -132,15 +132,15 @@ namespace mpmcd_tests
    * into "run") to its end and return its statistics.
    */
   inline mpmcd::Statistics
-  run_scene(const std::string &                                     filename,
+  run_scene(const std::string                               &filename,
             std::vector<std::pair<std::string, std::string>> overrides)
   {
     overrides.emplace_back("Output/Directory", "run");
     overrides.emplace_back("Output/Progress", "false");
     overrides.emplace_back("Output/Timer summary", "false");
     overrides.emplace_back("Output/Interval", "0");
-    ParameterHandler         prm;
-    mpmcd::Parameters<2>     parameters;
+    ParameterHandler     prm;
+    mpmcd::Parameters<2> parameters;
     mpmcd::read_parameters<2>(filename, overrides, prm, parameters);
     mpmcd::Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
     simulator.run();
@@ -153,9 +153,9 @@ namespace mpmcd_tests
    */
   inline double
   value_at(const mpmcd::Statistics &s,
-           const std::string &      x,
+           const std::string       &x,
            const double             x0,
-           const std::string &      y,
+           const std::string       &y,
            const double             x_scale = 1,
            const double             y_scale = 1)
   {

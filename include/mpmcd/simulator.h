@@ -1,6 +1,15 @@
 #ifndef mpmcd_simulator_h
 #define mpmcd_simulator_h
 
+#include <mpmcd/body/body_dofs.h>
+#include <mpmcd/body/point_properties.h>
+#include <mpmcd/contact/contact_solver.h>
+#include <mpmcd/contact/outline.h>
+#include <mpmcd/grid/background_grid.h>
+#include <mpmcd/output/statistics.h>
+#include <mpmcd/scene/parameters.h>
+#include <mpmcd/time_integration/newton_monitor.h>
+
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/timer.h>
@@ -13,15 +22,6 @@
 #include <deal.II/lac/vector.h>
 
 #include <deal.II/particles/particle_handler.h>
-
-#include <mpmcd/body/body_dofs.h>
-#include <mpmcd/body/point_properties.h>
-#include <mpmcd/contact/contact_solver.h>
-#include <mpmcd/contact/outline.h>
-#include <mpmcd/grid/background_grid.h>
-#include <mpmcd/output/statistics.h>
-#include <mpmcd/scene/parameters.h>
-#include <mpmcd/time_integration/newton_monitor.h>
 
 #include <chrono>
 #include <map>
@@ -142,7 +142,7 @@ namespace mpmcd
      * came from (written to parameters.prm). Throws on an impossible scene
      * before anything is written.
      */
-    Simulator(const Parameters<dim> &parameters,
+    Simulator(const Parameters<dim>  &parameters,
               const ParameterHandler &prm,
               const MPI_Comm          mpi_communicator);
 
@@ -319,7 +319,7 @@ namespace mpmcd
     void
     solve_linear(const unsigned int    b,
                  const Vector<double> &f,
-                 Vector<double> &      x);
+                 Vector<double>       &x);
 
     /**
      * The compliance G = (2/dt) H K^{-1} H^T of the contacts.
@@ -333,7 +333,7 @@ namespace mpmcd
     void
     contact_nodal_forces(const unsigned int    b,
                          const Vector<double> &forces,
-                         Vector<double> &      nodal) const;
+                         Vector<double>       &nodal) const;
 
     /**
      * Relative velocities in the contact frames of the nodal velocities
@@ -380,7 +380,7 @@ namespace mpmcd
     // ---------------------------------------------------------------------
     /** @name State */
     /** @{ */
-    const Parameters<dim> &parameters;
+    const Parameters<dim>  &parameters;
     const ParameterHandler &prm;
     MPI_Comm                mpi_communicator;
     ConditionalOStream      pcout;
@@ -393,30 +393,30 @@ namespace mpmcd
     std::vector<double>             body_initial_mass;
     types::particle_index           n_initial_particles;
 
-    std::vector<BodyField<dim>> fields;
+    std::vector<BodyField<dim>>  fields;
     std::vector<PointCache<dim>> cache;
 
-    std::vector<ContactPoint<dim>> contacts;
-    ContactProblem                 contact_problem;
-    Vector<double>                 contact_forces;
+    std::vector<ContactPoint<dim>>   contacts;
+    ContactProblem                   contact_problem;
+    Vector<double>                   contact_forces;
     std::vector<std::vector<double>> contact_columns;
     std::map<std::tuple<unsigned int, unsigned int, NodeIndex>,
              std::pair<double, double>>
       previous_forces;
 
-    double       time;
-    double       dt;
-    unsigned int step;
-    unsigned int newton_iterations;
-    unsigned int contact_sweeps;
-    unsigned int output_index;
-    NewtonMonitor monitor;
-    Statistics    statistics;
+    double                                      time;
+    double                                      dt;
+    unsigned int                                step;
+    unsigned int                                newton_iterations;
+    unsigned int                                contact_sweeps;
+    unsigned int                                output_index;
+    NewtonMonitor                               monitor;
+    Statistics                                  statistics;
     std::vector<std::pair<double, std::string>> particle_records;
     std::vector<std::pair<double, std::string>> grid_records;
     std::vector<std::pair<double, std::string>> outline_records;
-    std::chrono::steady_clock::time_point start_wall_time;
-    std::chrono::steady_clock::time_point last_progress;
+    std::chrono::steady_clock::time_point       start_wall_time;
+    std::chrono::steady_clock::time_point       last_progress;
     /** @} */
   };
 } // namespace mpmcd

@@ -1,6 +1,6 @@
-#include <deal.II/base/mpi.h>
-
 #include <mpmcd/body/body_dofs.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <algorithm>
 
@@ -8,7 +8,7 @@ namespace mpmcd
 {
   template <int dim>
   void
-  BodyDofs<dim>::reinit(const BackgroundGrid<dim> &        grid,
+  BodyDofs<dim>::reinit(const BackgroundGrid<dim>        &grid,
                         const std::vector<std::uint64_t> &all_cells,
                         const MPI_Comm                    mpi_communicator)
   {
@@ -42,12 +42,13 @@ namespace mpmcd
 
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
-    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
-    const unsigned int n    = n_nodes();
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int n = n_nodes();
     owned.clear();
     owned.set_size(n_dofs());
-    const unsigned int first = static_cast<unsigned int>(
-      static_cast<std::uint64_t>(n) * rank / n_ranks);
+    const unsigned int first =
+      static_cast<unsigned int>(static_cast<std::uint64_t>(n) * rank / n_ranks);
     const unsigned int last = static_cast<unsigned int>(
       static_cast<std::uint64_t>(n) * (rank + 1) / n_ranks);
     owned.add_range(first * dim, last * dim);
@@ -125,7 +126,7 @@ namespace mpmcd
   template <int dim>
   void
   BodyDofs<dim>::make_sparsity_pattern(const BackgroundGrid<dim> &grid,
-                                       DynamicSparsityPattern &   dsp,
+                                       DynamicSparsityPattern    &dsp,
                                        const unsigned int         reach) const
   {
     dsp.reinit(n_dofs(), n_dofs(), owned);
@@ -146,8 +147,8 @@ namespace mpmcd
             for (unsigned int d = 0; d < dim; ++d)
               {
                 const long x = long(center[d]) + offset[d];
-                inside = inside && x >= 0 && x <= long(grid.n_cells(d));
-                c[d]   = x;
+                inside       = inside && x >= 0 && x <= long(grid.n_cells(d));
+                c[d]         = x;
               }
             if (inside)
               {

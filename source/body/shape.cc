@@ -1,7 +1,7 @@
+#include <mpmcd/body/shape.h>
+
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/numbers.h>
-
-#include <mpmcd/body/shape.h>
 
 #include <cmath>
 
@@ -63,8 +63,8 @@ namespace mpmcd
   Disk<dim>::outline(const double spacing) const
   {
     AssertThrow(dim == 2, ExcNotImplemented());
-    const unsigned int n = std::max<unsigned int>(
-      16, std::ceil(2 * numbers::PI * radius / spacing));
+    const unsigned int n =
+      std::max<unsigned int>(16, std::ceil(2 * numbers::PI * radius / spacing));
     std::vector<Point<dim>> points(n);
     for (unsigned int i = 0; i < n; ++i)
       {
@@ -133,15 +133,15 @@ namespace mpmcd
   Rectangle<dim>::outline(const double spacing) const
   {
     AssertThrow(dim == 2, ExcNotImplemented());
-    const Point<dim> corners[4] = {lower,
-                                   Point<dim>(upper[0], lower[1]),
-                                   upper,
-                                   Point<dim>(lower[0], upper[1])};
+    const Point<dim>        corners[4] = {lower,
+                                          Point<dim>(upper[0], lower[1]),
+                                          upper,
+                                          Point<dim>(lower[0], upper[1])};
     std::vector<Point<dim>> points;
     for (unsigned int e = 0; e < 4; ++e)
       {
-        const Point<dim> &a = corners[e];
-        const Point<dim> &b = corners[(e + 1) % 4];
+        const Point<dim>  &a = corners[e];
+        const Point<dim>  &b = corners[(e + 1) % 4];
         const unsigned int n =
           std::max<unsigned int>(1, std::ceil(a.distance(b) / spacing));
         for (unsigned int i = 0; i < n; ++i)
@@ -154,8 +154,8 @@ namespace mpmcd
 
   template <int dim>
   std::vector<SeedPoint<dim>>
-  seed_points(const Shape<dim> & shape,
-              const Point<dim> & grid_lower,
+  seed_points(const Shape<dim>  &shape,
+              const Point<dim>  &grid_lower,
               const double       h,
               const unsigned int points_per_direction)
   {

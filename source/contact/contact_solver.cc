@@ -53,12 +53,12 @@ namespace mpmcd
 
   ContactSolverResult
   solve_contacts(const ContactProblem &problem,
-                 Vector<double> &      forces,
+                 Vector<double>       &forces,
                  const double          tolerance,
                  const unsigned int    max_sweeps)
   {
     const unsigned int  n = problem.n_contacts();
-    const auto &        G = problem.compliance;
+    const auto         &G = problem.compliance;
     ContactSolverResult result;
     if (n == 0)
       {
@@ -78,8 +78,8 @@ namespace mpmcd
             const unsigned int in = 2 * c, it = 2 * c + 1;
             const double       old_n = forces[in], old_t = forces[it];
             // Velocity without this contact's own contribution.
-            const double w_n = v[in] - G(in, in) * old_n - G(in, it) * old_t;
-            const double w_t = v[it] - G(it, in) * old_n - G(it, it) * old_t;
+            const double w_n  = v[in] - G(in, in) * old_n - G(in, it) * old_t;
+            const double w_t  = v[it] - G(it, in) * old_n - G(it, it) * old_t;
             const double g[3] = {G(in, in), G(in, it), G(it, it)};
             double       f[2];
             solve_local_contact(
@@ -93,8 +93,7 @@ namespace mpmcd
                 forces[it] = f[1];
               }
             max_change = std::max({max_change, std::abs(dn), std::abs(dt)});
-            max_force =
-              std::max({max_force, std::abs(f[0]), std::abs(f[1])});
+            max_force  = std::max({max_force, std::abs(f[0]), std::abs(f[1])});
           }
         result.change = max_force > 0 ? max_change / max_force : 0;
         if (result.change <= tolerance)

@@ -1,6 +1,6 @@
-#include <deal.II/base/exceptions.h>
-
 #include <mpmcd/contact/outline.h>
+
+#include <deal.II/base/exceptions.h>
 
 #include <cmath>
 
@@ -67,18 +67,18 @@ namespace mpmcd
 
   template <int dim>
   double
-  Outline<dim>::nearest_crossing(const Point<dim> &    origin,
+  Outline<dim>::nearest_crossing(const Point<dim>     &origin,
                                  const Tensor<1, dim> &direction) const
   {
     AssertThrow(dim == 2, ExcNotImplemented());
-    double       best = std::numeric_limits<double>::infinity();
-    const auto   cross = [](const Tensor<1, dim> &a, const Tensor<1, dim> &b) {
+    double     best  = std::numeric_limits<double>::infinity();
+    const auto cross = [](const Tensor<1, dim> &a, const Tensor<1, dim> &b) {
       return a[0] * b[1] - a[1] * b[0];
     };
     const unsigned int n = points.size();
     for (unsigned int i = 0; i < n; ++i)
       {
-        const Point<dim> &   p     = points[i];
+        const Point<dim>    &p     = points[i];
         const Tensor<1, dim> e     = points[(i + 1) % n] - p;
         const double         denom = cross(direction, e);
         if (std::abs(denom) < 1e-300)

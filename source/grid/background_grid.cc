@@ -1,6 +1,6 @@
-#include <deal.II/grid/grid_generator.h>
-
 #include <mpmcd/grid/background_grid.h>
+
+#include <deal.II/grid/grid_generator.h>
 
 #include <cmath>
 
@@ -140,10 +140,10 @@ namespace mpmcd
     for (unsigned int d = 0; d < dim; ++d)
       {
         const double s = std::floor((p[d] - lower[d]) / h);
-        c[d]           = s < 0 ? 0 :
-                         (s >= cells_per_direction[d] ?
-                            cells_per_direction[d] - 1 :
-                            static_cast<unsigned int>(s));
+        c[d]           = s < 0 ?
+                           0 :
+                           (s >= cells_per_direction[d] ? cells_per_direction[d] - 1 :
+                                                          static_cast<unsigned int>(s));
       }
     return c;
   }
@@ -235,9 +235,9 @@ namespace mpmcd
   template <int dim>
   void
   BackgroundGrid<dim>::shape_functions(
-    const std::array<unsigned int, dim> &       c,
-    const Point<dim> &                          p,
-    std::array<double, nodes_per_cell> &        values,
+    const std::array<unsigned int, dim>        &c,
+    const Point<dim>                           &p,
+    std::array<double, nodes_per_cell>         &values,
     std::array<Tensor<1, dim>, nodes_per_cell> &gradients) const
   {
     // Reference coordinates in [0,1]^dim; Q1 is the tensor product of the
@@ -274,8 +274,8 @@ namespace mpmcd
     gimp_1d(const double xi,
             const double h,
             const double lp,
-            double &     value,
-            double &     derivative)
+            double      &value,
+            double      &derivative)
     {
       const double a = std::abs(xi);
       const double s = xi >= 0 ? 1. : -1.;
@@ -304,10 +304,10 @@ namespace mpmcd
   template <int dim>
   unsigned int
   BackgroundGrid<dim>::point_support(
-    const Point<dim> &                       p,
+    const Point<dim>                        &p,
     const double                             lp,
-    std::array<NodeIndex, max_support> &     nodes,
-    std::array<double, max_support> &        values,
+    std::array<NodeIndex, max_support>      &nodes,
+    std::array<double, max_support>         &values,
     std::array<Tensor<1, dim>, max_support> &gradients) const
   {
     if (lp == 0)
@@ -333,9 +333,9 @@ namespace mpmcd
       {
         const double x     = (p[d] - lower[d]) / h;
         const long   first = std::max<long>(0, std::floor(x - lp / h));
-        const long   last  = std::min<long>(cells_per_direction[d],
-                                           std::floor(x + lp / h) + 1);
-        count[d]           = 0;
+        const long   last =
+          std::min<long>(cells_per_direction[d], std::floor(x + lp / h) + 1);
+        count[d] = 0;
         for (long i = first; i <= last && count[d] < 3; ++i)
           {
             double value, derivative;
@@ -351,7 +351,7 @@ namespace mpmcd
           }
       }
 
-    unsigned int n = 0;
+    unsigned int                  n = 0;
     std::array<unsigned int, dim> k{};
     while (true)
       {

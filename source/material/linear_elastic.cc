@@ -1,7 +1,7 @@
-#include <deal.II/base/exceptions.h>
-
 #include <mpmcd/material/linear_elastic.h>
 #include <mpmcd/scene/parameters.h>
+
+#include <deal.II/base/exceptions.h>
 
 #include <cmath>
 
@@ -67,9 +67,9 @@ namespace mpmcd
   void
   LinearElastic<dim>::compute_tensors()
   {
-    const double E  = youngs_modulus;
-    const double nu = poisson_ratio;
-    const double mu = E / (2 * (1 + nu));
+    const double E      = youngs_modulus;
+    const double nu     = poisson_ratio;
+    const double mu     = E / (2 * (1 + nu));
     double       lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
     if (dim == 2 && plane_stress)
       lambda = E * nu / (1 - nu * nu);

@@ -1,6 +1,6 @@
-#include <deal.II/base/exceptions.h>
-
 #include <mpmcd/material/material.h>
+
+#include <deal.II/base/exceptions.h>
 
 #include <cctype>
 
@@ -20,8 +20,8 @@ namespace mpmcd
   void
   MaterialFactory<dim>::register_material(const std::string &name,
                                           const std::string &description,
-                                          const Declarer &   declare,
-                                          const Creator &    create)
+                                          const Declarer    &declare,
+                                          const Creator     &create)
   {
     registry()[name] = Entry{description, declare, create};
   }

@@ -1,6 +1,6 @@
-#include <deal.II/base/utilities.h>
-
 #include <mpmcd/output/point_output.h>
+
+#include <deal.II/base/utilities.h>
 
 #include <fstream>
 #include <iomanip>
@@ -22,7 +22,7 @@ namespace mpmcd
 
   template <int dim>
   void
-  PointOutput<dim>::add_point(const Point<dim> &         point,
+  PointOutput<dim>::add_point(const Point<dim>          &point,
                               const std::vector<double> &data)
   {
     AssertDimension(data.size(), n_components);
@@ -77,15 +77,17 @@ namespace mpmcd
     for (const auto &field : fields)
       {
         if (field.second == dim)
-          ranges.emplace_back(first,
-                              first + dim - 1,
-                              field.first,
-                              DataComponentInterpretation::component_is_part_of_vector);
+          ranges.emplace_back(
+            first,
+            first + dim - 1,
+            field.first,
+            DataComponentInterpretation::component_is_part_of_vector);
         else if (field.second == dim * dim)
-          ranges.emplace_back(first,
-                              first + dim * dim - 1,
-                              field.first,
-                              DataComponentInterpretation::component_is_part_of_tensor);
+          ranges.emplace_back(
+            first,
+            first + dim * dim - 1,
+            field.first,
+            DataComponentInterpretation::component_is_part_of_tensor);
         first += field.second;
       }
     return ranges;
@@ -100,7 +102,8 @@ namespace mpmcd
                           const unsigned int index,
                           const MPI_Comm     mpi_communicator) const
   {
-    const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
     const std::string stem = base + "-" + Utilities::int_to_string(index, 5);
@@ -128,7 +131,7 @@ namespace mpmcd
 
   template <int dim>
   void
-  write_outlines(const std::string &                          filename,
+  write_outlines(const std::string                          &filename,
                  const std::vector<std::vector<Point<dim>>> &outlines)
   {
     unsigned int n_points = 0;
@@ -191,7 +194,7 @@ namespace mpmcd
 
 
   void
-  write_pvd(const std::string &                                 filename,
+  write_pvd(const std::string                                 &filename,
             const std::vector<std::pair<double, std::string>> &records)
   {
     std::ofstream out(filename);

@@ -1,6 +1,6 @@
-#include <deal.II/base/exceptions.h>
-
 #include <mpmcd/output/statistics.h>
+
+#include <deal.II/base/exceptions.h>
 
 #include <cmath>
 #include <iomanip>
@@ -19,8 +19,7 @@ namespace mpmcd
                                        "' added after the first row."));
         it = index.emplace(name, names.size()).first;
         names.push_back(name);
-        current.resize(names.size(),
-                       std::numeric_limits<double>::quiet_NaN());
+        current.resize(names.size(), std::numeric_limits<double>::quiet_NaN());
       }
     current[it->second] = value;
   }

@@ -1,7 +1,7 @@
+#include <mpmcd/scene/parameters.h>
+
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/utilities.h>
-
-#include <mpmcd/scene/parameters.h>
 
 #include <cmath>
 #include <fstream>
@@ -73,7 +73,7 @@ namespace mpmcd
   template <int dim>
   void
   Parameters<dim>::declare_parameters(
-    ParameterHandler &              prm,
+    ParameterHandler               &prm,
     const unsigned int              n_bodies,
     const std::vector<std::string> &wall_names)
   {
@@ -317,21 +317,20 @@ namespace mpmcd
   Parameters<dim>::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Time");
-    end_time  = prm.get_double("End time");
-    time_step = prm.get_double("Time step");
+    end_time                         = prm.get_double("End time");
+    time_step                        = prm.get_double("Time step");
     const std::string time_step_text = prm.get("Time step");
     prm.leave_subsection();
     require(time_step > 0,
             "Parameter 'Time/Time step' must be positive, but is " +
               time_step_text + ".");
-    require(end_time >= 0,
-            "Parameter 'Time/End time' must not be negative.");
+    require(end_time >= 0, "Parameter 'Time/End time' must not be negative.");
 
     prm.enter_subsection("Grid");
-    cell_size  = prm.get_double("Cell size");
+    cell_size                        = prm.get_double("Cell size");
     const std::string cell_size_text = prm.get("Cell size");
-    grid_lower = Point<dim>(get_vector<dim>(prm, "Lower corner"));
-    grid_upper = Point<dim>(get_vector<dim>(prm, "Upper corner"));
+    grid_lower      = Point<dim>(get_vector<dim>(prm, "Lower corner"));
+    grid_upper      = Point<dim>(get_vector<dim>(prm, "Upper corner"));
     shape_functions = prm.get("Shape functions");
     prm.leave_subsection();
     require(cell_size > 0,
@@ -403,8 +402,7 @@ namespace mpmcd
         else
           for (unsigned int d = 0; d < dim; ++d)
             require(body.upper[d] > body.lower[d],
-                    "Parameters '" + section + "Upper corner' and '" +
-                      section +
+                    "Parameters '" + section + "Upper corner' and '" + section +
                       "Lower corner': the rectangle must have positive "
                       "extent in every coordinate.");
       }
@@ -418,11 +416,11 @@ namespace mpmcd
       {
         prm.enter_subsection(name);
         WallParameters<dim> wall;
-        wall.name              = name;
-        wall.point             = Point<dim>(get_vector<dim>(prm, "Point"));
-        wall.normal            = get_vector<dim>(prm, "Normal");
-        wall.velocity          = get_vector<dim>(prm, "Velocity");
-        wall.friction          = prm.get_double("Friction coefficient");
+        wall.name     = name;
+        wall.point    = Point<dim>(get_vector<dim>(prm, "Point"));
+        wall.normal   = get_vector<dim>(prm, "Normal");
+        wall.velocity = get_vector<dim>(prm, "Velocity");
+        wall.friction = prm.get_double("Friction coefficient");
         prm.leave_subsection();
         require(wall.normal.norm() > 0,
                 "Parameter 'Walls/" + name +
@@ -445,7 +443,7 @@ namespace mpmcd
 
 
   void
-  set_parameter(ParameterHandler & prm,
+  set_parameter(ParameterHandler  &prm,
                 const std::string &path,
                 const std::string &value)
   {
@@ -477,12 +475,12 @@ namespace mpmcd
   std::string
   error_message(const std::exception &e)
   {
-    std::string text = e.what();
+    std::string       text   = e.what();
     const std::string marker = "Additional information:";
     const auto        start  = text.find(marker);
     if (start != std::string::npos)
       {
-        text = text.substr(start + marker.size());
+        text           = text.substr(start + marker.size());
         const auto end = text.find("Stacktrace:");
         if (end != std::string::npos)
           text = text.substr(0, end);
@@ -521,10 +519,10 @@ namespace mpmcd
   template <int dim>
   void
   read_parameters(
-    const std::string &                                     filename,
+    const std::string                                      &filename,
     const std::vector<std::pair<std::string, std::string>> &overrides,
-    ParameterHandler &                                      prm,
-    Parameters<dim> &                                       parameters)
+    ParameterHandler                                       &prm,
+    Parameters<dim>                                        &parameters)
   {
     {
       std::ifstream in(filename);

@@ -42,12 +42,11 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::find_wall_contacts(const unsigned int b,
-                                     const unsigned int w)
+  Simulator<dim>::find_wall_contacts(const unsigned int b, const unsigned int w)
   {
     AssertThrow(dim == 2, ExcNotImplemented());
     const WallParameters<dim> &wall  = parameters.walls[w];
-    const BodyField<dim> &     field = fields[b];
+    const BodyField<dim>      &field = fields[b];
     if (field.dofs.n_nodes() == 0)
       return;
     const double         h     = grid.cell_size();
@@ -72,13 +71,13 @@ namespace mpmcd
     for (unsigned int i = first; i <= last; ++i)
       {
         Point<dim> x;
-        x[a] = grid.lower_corner()[a] + i * h;
-        x[m] = plane[m] - n[a] * (x[a] - plane[a]) / n[m];
+        x[a]                = grid.lower_corner()[a] + i * h;
+        x[m]                = plane[m] - n[a] * (x[a] - plane[a]) / n[m];
         const double s_real = (x[m] - grid.lower_corner()[m]) / h;
         if (s_real < -1e-12 || s_real > grid.n_cells(m) + 1e-12)
           continue;
-        long         j = static_cast<long>(std::floor(s_real));
-        double       s = s_real - j;
+        long   j = static_cast<long>(std::floor(s_real));
+        double s = s_real - j;
         if (s > 1 - 1e-12)
           {
             ++j;
@@ -101,13 +100,13 @@ namespace mpmcd
           return field.dofs.node(grid.node_index(coordinates));
         };
         // Rows on the body's side of the line and beyond it.
-        const int    inward = n[m] > 0 ? 1 : -1;
+        const int    inward   = n[m] > 0 ? 1 : -1;
         const long   near_row = inward > 0 ? j + 1 : j;
         const long   far_row  = inward > 0 ? j : j + 1;
         const double w_near   = inward > 0 ? s : 1 - s;
         const double w_far    = 1 - w_near;
 
-        ContactPoint<dim> contact;
+        ContactPoint<dim>  contact;
         const unsigned int k_near = body_node(near_row);
         const unsigned int k_far  = body_node(far_row);
         if (w_far == 0 || (k_far != numbers::invalid_unsigned_int &&
@@ -142,11 +141,11 @@ namespace mpmcd
         if (!std::isfinite(gap) || gap > parameters.activation_distance * h)
           continue;
 
-        contact.body_a   = b;
-        contact.body_b   = numbers::invalid_unsigned_int;
-        contact.wall     = w;
-        contact.location = x;
-        contact.normal   = n;
+        contact.body_a     = b;
+        contact.body_b     = numbers::invalid_unsigned_int;
+        contact.wall       = w;
+        contact.location   = x;
+        contact.normal     = n;
         contact.tangent[0] = -n[1];
         contact.tangent[1] = n[0];
         contact.gap        = gap;
@@ -219,7 +218,7 @@ namespace mpmcd
   void
   Simulator<dim>::contact_nodal_forces(const unsigned int    b,
                                        const Vector<double> &forces,
-                                       Vector<double> &      nodal) const
+                                       Vector<double>       &nodal) const
   {
     nodal.reinit(fields[b].dofs.n_dofs());
     for (unsigned int c = 0; c < contacts.size(); ++c)
@@ -227,8 +226,8 @@ namespace mpmcd
         const ContactPoint<dim> &contact = contacts[c];
         if (contact.body_a != b && contact.body_b != b)
           continue;
-        const Tensor<1, dim> f = forces[2 * c] * contact.normal +
-                                 forces[2 * c + 1] * contact.tangent;
+        const Tensor<1, dim> f =
+          forces[2 * c] * contact.normal + forces[2 * c + 1] * contact.tangent;
         const bool  on_a  = contact.body_a == b;
         const auto &nodes = on_a ? contact.nodes_a : contact.nodes_b;
         for (const auto &[k, w] : nodes)
@@ -241,7 +240,8 @@ namespace mpmcd
 
   template <int dim>
   Vector<double>
-  Simulator<dim>::relative_velocities(const std::vector<Vector<double>> &v) const
+  Simulator<dim>::relative_velocities(
+    const std::vector<Vector<double>> &v) const
   {
     Vector<double> result(2 * contacts.size());
     for (unsigned int c = 0; c < contacts.size(); ++c)

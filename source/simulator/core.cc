@@ -1,11 +1,11 @@
+#include <mpmcd/body/shape.h>
+#include <mpmcd/simulator.h>
+
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/mpi.h>
 
 #include <deal.II/grid/filtered_iterator.h>
 #include <deal.II/grid/grid_tools.h>
-
-#include <mpmcd/body/shape.h>
-#include <mpmcd/simulator.h>
 
 #include <cmath>
 #include <filesystem>
@@ -15,14 +15,13 @@
 namespace mpmcd
 {
   template <int dim>
-  Simulator<dim>::Simulator(const Parameters<dim> & parameters,
+  Simulator<dim>::Simulator(const Parameters<dim>  &parameters,
                             const ParameterHandler &prm,
                             const MPI_Comm          mpi_communicator)
     : parameters(parameters)
     , prm(prm)
     , mpi_communicator(mpi_communicator)
-    , pcout(std::cout,
-            Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
     , timer_stream(std::cout,
                    Utilities::MPI::this_mpi_process(mpi_communicator) == 0 &&
                      parameters.timer_summary)
@@ -57,8 +56,8 @@ namespace mpmcd
     const double h = parameters.cell_size;
     for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
       {
-        const auto &       body    = parameters.bodies[b];
-        const std::string  section = "Bodies/Body " + std::to_string(b);
+        const auto       &body    = parameters.bodies[b];
+        const std::string section = "Bodies/Body " + std::to_string(b);
         std::unique_ptr<Shape<dim>> shape;
         if (body.shape == "disk")
           shape = std::make_unique<Disk<dim>>(body.center, body.radius);
@@ -70,8 +69,7 @@ namespace mpmcd
         for (unsigned int d = 0; d < dim; ++d)
           AssertThrow(lo[d] >= grid.lower_corner()[d] &&
                         hi[d] <= grid.upper_corner()[d],
-                      ExcMessage("Body " + std::to_string(b) + " ('" +
-                                 section +
+                      ExcMessage("Body " + std::to_string(b) + " ('" + section +
                                  "') does not lie inside the grid "
                                  "('Grid/Lower corner', 'Grid/Upper "
                                  "corner'): every body must start inside "
@@ -101,7 +99,7 @@ namespace mpmcd
   void
   Simulator<dim>::seed_bodies()
   {
-    using P = PointProperty<dim>;
+    using P        = PointProperty<dim>;
     const double h = parameters.cell_size;
 
     std::vector<Point<dim>>          positions;
@@ -111,7 +109,7 @@ namespace mpmcd
     body_initial_mass.assign(parameters.bodies.size(), 0.);
     for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
       {
-        const auto &                body = parameters.bodies[b];
+        const auto                 &body = parameters.bodies[b];
         std::unique_ptr<Shape<dim>> shape;
         if (body.shape == "disk")
           shape = std::make_unique<Disk<dim>>(body.center, body.radius);
@@ -146,30 +144,27 @@ namespace mpmcd
 
     // Every rank seeds every body the same way and inserts the points that
     // lie in its own cells (found arithmetically on the uniform grid).
-    std::map<std::uint64_t,
-             typename Triangulation<dim>::active_cell_iterator>
+    std::map<std::uint64_t, typename Triangulation<dim>::active_cell_iterator>
       owned_cells;
     for (const auto &cell : grid.get_triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
-        owned_cells.emplace(grid.cell_index(
-                              grid.cell_coordinates(cell->center())),
-                            cell);
+        owned_cells.emplace(
+          grid.cell_index(grid.cell_coordinates(cell->center())), cell);
     for (unsigned int i = 0; i < positions.size(); ++i)
       {
-        const auto it =
-          owned_cells.find(grid.cell_index(grid.cell_coordinates(positions[i])));
+        const auto it = owned_cells.find(
+          grid.cell_index(grid.cell_coordinates(positions[i])));
         if (it == owned_cells.end())
           continue;
         const Point<dim> reference =
           grid.get_mapping().transform_real_to_unit_cell(it->second,
                                                          positions[i]);
-        particle_handler.insert_particle(positions[i],
-                                         reference,
-                                         i,
-                                         it->second,
-                                         ArrayView<const double>(
-                                           properties[i].data(),
-                                           properties[i].size()));
+        particle_handler.insert_particle(
+          positions[i],
+          reference,
+          i,
+          it->second,
+          ArrayView<const double>(properties[i].data(), properties[i].size()));
       }
     particle_handler.update_cached_numbers();
     n_initial_particles = particle_handler.n_global_particles();

@@ -1,7 +1,7 @@
-#include <deal.II/base/mpi.h>
-
 #include <mpmcd/output/point_output.h>
 #include <mpmcd/simulator.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <cmath>
 #include <fstream>
@@ -14,10 +14,10 @@ namespace mpmcd
   void
   Simulator<dim>::record_statistics()
   {
-    using P                 = PointProperty<dim>;
-    const unsigned int nb   = fields.size();
-    const unsigned int nw   = parameters.walls.size();
-    const bool per_body     = nb <= 8;
+    using P                     = PointProperty<dim>;
+    const unsigned int nb       = fields.size();
+    const unsigned int nw       = parameters.walls.size();
+    const bool         per_body = nb <= 8;
 
     // Sums over the points: energies, and per body mass, m x, m v.
     // Minima: the points' distance to each wall.
@@ -42,9 +42,9 @@ namespace mpmcd
              ++k)
           stress.access_raw_entry(k) = props[P::stress + k];
         sums[0] += 0.5 * m * v.norm_square();
-        sums[1] += props[P::volume] *
-                   parameters.bodies[b].material->strain_energy_density(stress,
-                                                                        F);
+        sums[1] +=
+          props[P::volume] *
+          parameters.bodies[b].material->strain_energy_density(stress, F);
         double *body = &sums[2 + b * (1 + 2 * dim)];
         body[0] += m;
         for (unsigned int d = 0; d < dim; ++d)
@@ -54,11 +54,11 @@ namespace mpmcd
           }
         for (unsigned int w = 0; w < nw; ++w)
           {
-            const auto &       wall  = parameters.walls[w];
-            const Point<dim>   plane = wall.point + wall.velocity * time;
-            minima[w] = std::min(minima[w],
-                                 (particle.get_location() - plane) *
-                                   wall.normal);
+            const auto      &wall  = parameters.walls[w];
+            const Point<dim> plane = wall.point + wall.velocity * time;
+            minima[w] =
+              std::min(minima[w],
+                       (particle.get_location() - plane) * wall.normal);
           }
       }
     Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()),
@@ -89,7 +89,7 @@ namespace mpmcd
 
     for (unsigned int w = 0; w < nw; ++w)
       {
-        const auto &   wall = parameters.walls[w];
+        const auto    &wall = parameters.walls[w];
         Tensor<1, dim> force;
         for (unsigned int c = 0; c < contacts.size(); ++c)
           if (contacts[c].wall == w &&
@@ -107,7 +107,7 @@ namespace mpmcd
     if (per_body)
       for (unsigned int b = 0; b < nb; ++b)
         {
-          const double *    body   = &sums[2 + b * (1 + 2 * dim)];
+          const double     *body   = &sums[2 + b * (1 + 2 * dim)];
           const std::string prefix = "body_" + std::to_string(b) + "_";
           statistics.add_value(prefix + "mass", body[0]);
           statistics.add_value(prefix + "cx", body[1] / body[0]);
@@ -119,8 +119,8 @@ namespace mpmcd
     for (const double value : sums)
       AssertThrow(std::isfinite(value),
                   ExcMessage("Numerical failure in step " +
-                             std::to_string(step) + " (t = " +
-                             format_number(time) +
+                             std::to_string(step) +
+                             " (t = " + format_number(time) +
                              "): the state holds a NaN or infinity."));
     statistics.end_row();
 
@@ -134,8 +134,7 @@ namespace mpmcd
         if (statistics.n_rows() == 1)
           statistics.write_header(out);
         statistics.write_row(out, statistics.n_rows() - 1);
-        AssertThrow(out.good(),
-                    ExcMessage("Cannot write '" + filename + "'."));
+        AssertThrow(out.good(), ExcMessage("Cannot write '" + filename + "'."));
       }
   }
 
@@ -171,8 +170,7 @@ namespace mpmcd
         for (unsigned int d = 0; d < dim; ++d)
           for (unsigned int e = 0; e < dim; ++e)
             data.push_back(stress[d][e]);
-        data.push_back(
-          parameters.bodies[b].material->von_mises_stress(stress));
+        data.push_back(parameters.bodies[b].material->von_mises_stress(stress));
         data.push_back(props[P::volume] / props[P::initial_volume]);
         data.push_back(props[P::mass]);
         points.add_point(particle.get_location(), data);
@@ -183,10 +181,8 @@ namespace mpmcd
     // The nodes of each body's own mesh; each rank writes the nodes whose
     // dofs it owns.
     PointOutput<dim> nodes;
-    nodes.reinit({{"body_id", 1},
-                  {"mass", 1},
-                  {"velocity", dim},
-                  {"contact_force", dim}});
+    nodes.reinit(
+      {{"body_id", 1}, {"mass", 1}, {"velocity", dim}, {"contact_force", dim}});
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
         const BodyField<dim> &field = fields[b];

@@ -1,10 +1,10 @@
+#include <mpmcd/simulator.h>
+
 #include <deal.II/base/mpi.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
-
-#include <mpmcd/simulator.h>
 
 #include <cmath>
 #include <iomanip>
@@ -27,7 +27,8 @@ namespace mpmcd
 
     bool tangent_constant = true;
     for (const auto &body : parameters.bodies)
-      tangent_constant = tangent_constant && body.material->tangent_is_constant();
+      tangent_constant =
+        tangent_constant && body.material->tangent_is_constant();
 
     // Warm start from the previous step's forces.
     contact_forces.reinit(2 * contacts.size());
@@ -152,8 +153,8 @@ namespace mpmcd
   void
   Simulator<dim>::assemble_residual()
   {
-    using P              = PointProperty<dim>;
-    const unsigned int n = fields.size();
+    using P                     = PointProperty<dim>;
+    const unsigned int        n = fields.size();
     std::vector<unsigned int> offset(n + 1, 0);
     for (unsigned int b = 0; b < n; ++b)
       offset[b + 1] = offset[b] + fields[b].dofs.n_dofs();
@@ -161,7 +162,7 @@ namespace mpmcd
 
     for (const auto &particle : particle_handler)
       {
-        PointCache<dim> &     c     = cache[particle.get_local_index()];
+        PointCache<dim>      &c     = cache[particle.get_local_index()];
         const BodyField<dim> &field = fields[c.body];
         const auto            props = particle.get_properties();
 
@@ -210,8 +211,7 @@ namespace mpmcd
                                  4 / dt * field.velocity[i] -
                                  field.acceleration[i];
             field.residual[i] = buffer[offset[b] + i] +
-                                field.external_force[i] -
-                                field.mass[i] * a_new;
+                                field.external_force[i] - field.mass[i] * a_new;
           }
       }
   }
@@ -222,7 +222,7 @@ namespace mpmcd
   void
   Simulator<dim>::assemble_and_factorise_tangent()
   {
-    using P              = PointProperty<dim>;
+    using P                  = PointProperty<dim>;
     const unsigned int reach = parameters.shape_functions == "gimp" ? 2 : 1;
 
     for (auto &field : fields)
@@ -239,12 +239,12 @@ namespace mpmcd
     std::vector<types::global_dof_index> indices;
     for (const auto &particle : particle_handler)
       {
-        const PointCache<dim> &c     = cache[particle.get_local_index()];
-        const unsigned int     nc    = c.n_nodes;
+        const PointCache<dim> &c  = cache[particle.get_local_index()];
+        const unsigned int     nc = c.n_nodes;
         local.reinit(nc * dim, nc * dim);
         indices.resize(nc * dim);
-        BodyField<dim> &       field = fields[c.body];
-        const auto             props = particle.get_properties();
+        BodyField<dim> &field = fields[c.body];
+        const auto      props = particle.get_properties();
 
         MaterialState<dim> state;
         state.displacement_gradient = c.displacement_gradient;
@@ -266,8 +266,8 @@ namespace mpmcd
                     double value = 0;
                     for (unsigned int j = 0; j < dim; ++j)
                       for (unsigned int l = 0; l < dim; ++l)
-                        value += c.gradients[a][j] * C[i][j][k][l] *
-                                 c.gradients[b][l];
+                        value +=
+                          c.gradients[a][j] * C[i][j][k][l] * c.gradients[b][l];
                     local(a * dim + i, b * dim + k) = V * value;
                   }
             }
@@ -310,7 +310,7 @@ namespace mpmcd
   void
   Simulator<dim>::solve_linear(const unsigned int    b,
                                const Vector<double> &f,
-                               Vector<double> &      x)
+                               Vector<double>       &x)
   {
     BodyField<dim> &field = fields[b];
     Assert(field.factorised, ExcInternalError());
@@ -329,11 +329,8 @@ namespace mpmcd
       field.direct->solve(solution, rhs);
     else
       {
-        ReductionControl control(10000,
-                                 1e-300,
-                                 parameters.linear_tolerance,
-                                 false,
-                                 false);
+        ReductionControl control(
+          10000, 1e-300, parameters.linear_tolerance, false, false);
         SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
         cg.solve(field.matrix, solution, rhs, *field.amg);
       }

@@ -1,6 +1,6 @@
-#include <deal.II/base/mpi.h>
-
 #include <mpmcd/simulator.h>
+
+#include <deal.II/base/mpi.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,7 +44,7 @@ namespace mpmcd
     fields.resize(n);
 
     // The nodes this rank's points reach, per body.
-    std::vector<std::vector<NodeIndex>> local(n);
+    std::vector<std::vector<NodeIndex>>                          local(n);
     std::array<NodeIndex, BackgroundGrid<dim>::max_support>      nodes;
     std::array<double, BackgroundGrid<dim>::max_support>         values;
     std::array<Tensor<1, dim>, BackgroundGrid<dim>::max_support> gradients;
@@ -74,7 +74,8 @@ namespace mpmcd
     std::vector<std::vector<NodeIndex>> all(n);
     if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
       {
-        const auto gathered = Utilities::MPI::all_gather(mpi_communicator, mine);
+        const auto gathered =
+          Utilities::MPI::all_gather(mpi_communicator, mine);
         for (const auto &from_rank : gathered)
           for (const auto &entry : from_rank)
             all[entry.first].push_back(entry.second);
@@ -109,8 +110,7 @@ namespace mpmcd
       {
         PointCache<dim> &c     = cache[particle.get_local_index()];
         const auto       props = particle.get_properties();
-        c.body =
-          static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
+        c.body = static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
         std::array<NodeIndex, BackgroundGrid<dim>::max_support> nodes;
         c.n_nodes = grid.point_support(particle.get_location(),
                                        point_half_width(c.body),
@@ -132,7 +132,7 @@ namespace mpmcd
   void
   Simulator<dim>::particles_to_grid()
   {
-    using P            = PointProperty<dim>;
+    using P              = PointProperty<dim>;
     const unsigned int n = fields.size();
 
     // One buffer for all bodies: mass, momentum, m a, each per dof.
@@ -164,9 +164,9 @@ namespace mpmcd
 
     for (unsigned int b = 0; b < n; ++b)
       {
-        BodyField<dim> &   field = fields[b];
+        BodyField<dim>    &field = fields[b];
         const unsigned int nd    = field.dofs.n_dofs();
-        const double *     base  = buffer.data() + offset[b];
+        const double      *base  = buffer.data() + offset[b];
         for (unsigned int i = 0; i < nd; ++i)
           {
             const double m = base[i];
@@ -195,13 +195,12 @@ namespace mpmcd
       {
         BodyField<dim> &field = fields[b];
         for (const double u : field.displacement)
-          AssertThrow(std::isfinite(u),
-                      ExcMessage("Numerical failure in step " +
-                                 std::to_string(step + 1) + " (t = " +
-                                 format_number(time + dt) +
-                                 "): the nodal displacement of body " +
-                                 std::to_string(b) +
-                                 " is not a finite number."));
+          AssertThrow(
+            std::isfinite(u),
+            ExcMessage("Numerical failure in step " + std::to_string(step + 1) +
+                       " (t = " + format_number(time + dt) +
+                       "): the nodal displacement of body " +
+                       std::to_string(b) + " is not a finite number."));
         Vector<double> &a = new_acceleration[b];
         a.reinit(field.displacement.size());
         for (unsigned int i = 0; i < a.size(); ++i)
@@ -212,8 +211,8 @@ namespace mpmcd
     for (auto &particle : particle_handler)
       {
         const PointCache<dim> &c     = cache[particle.get_local_index()];
-        const BodyField<dim> & field = fields[c.body];
-        const Vector<double> & an    = new_acceleration[c.body];
+        const BodyField<dim>  &field = fields[c.body];
+        const Vector<double>  &an    = new_acceleration[c.body];
         auto                   props = particle.get_properties();
 
         Tensor<1, dim> a, dv, u;
@@ -245,19 +244,17 @@ namespace mpmcd
         const SymmetricTensor<2, dim> stress =
           parameters.bodies[c.body].material->stress(state);
 
-        Tensor<2, dim> F =
-          (unit_symmetric_tensor<dim>() + grad_u) *
-          state.old_deformation_gradient;
+        Tensor<2, dim> F = (unit_symmetric_tensor<dim>() + grad_u) *
+                           state.old_deformation_gradient;
         const double J = determinant(F);
         AssertThrow(J > 0 && std::isfinite(J),
-                    ExcMessage("Numerical failure in step " +
-                               std::to_string(step + 1) + " (t = " +
-                               format_number(time + dt) +
-                               "): a material point of body " +
-                               std::to_string(c.body) +
-                               " was inverted (det F = " + format_number(J) +
-                               "). Reduce 'Time/Time step' or refine "
-                               "'Grid/Cell size'."));
+                    ExcMessage(
+                      "Numerical failure in step " + std::to_string(step + 1) +
+                      " (t = " + format_number(time + dt) +
+                      "): a material point of body " + std::to_string(c.body) +
+                      " was inverted (det F = " + format_number(J) +
+                      "). Reduce 'Time/Time step' or refine "
+                      "'Grid/Cell size'."));
 
         for (unsigned int d = 0; d < dim; ++d)
           {
@@ -276,8 +273,8 @@ namespace mpmcd
     particle_handler.sort_particles_into_subdomains_and_cells();
     AssertThrow(particle_handler.n_global_particles() == n_initial_particles,
                 ExcMessage(
-                  "In step " + std::to_string(step + 1) + " (t = " +
-                  format_number(time + dt) +
+                  "In step " + std::to_string(step + 1) +
+                  " (t = " + format_number(time + dt) +
                   ") material points left the grid: a body reached the "
                   "edge of the background grid. Enlarge the grid ('Grid/"
                   "Lower corner', 'Grid/Upper corner') or add walls."));
@@ -290,16 +287,17 @@ namespace mpmcd
         for (auto &marker : outlines[b].markers())
           {
             const auto cell = grid.cell_coordinates(marker);
-            std::array<double, BackgroundGrid<dim>::nodes_per_cell>  N;
+            std::array<double, BackgroundGrid<dim>::nodes_per_cell> N;
             std::array<Tensor<1, dim>, BackgroundGrid<dim>::nodes_per_cell>
-                           grad;
+              grad;
             grid.shape_functions(cell, marker, N, grad);
             Tensor<1, dim> u;
             double         weight = 0;
             for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell;
                  ++v)
               {
-                const unsigned int k = field.dofs.node(grid.node_index(cell, v));
+                const unsigned int k =
+                  field.dofs.node(grid.node_index(cell, v));
                 if (k == numbers::invalid_unsigned_int)
                   continue;
                 weight += N[v];

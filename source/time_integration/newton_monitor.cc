@@ -75,9 +75,8 @@ namespace mpmcd
     out.precision(3);
     for (unsigned int k = 0; k < c1.size(); ++k)
       out << "  iteration " << k + 1 << ": C1 = " << std::scientific << c1[k]
-          << " (eps1 = " << eps1 << "), C2 = " << c2[k]
-          << " (eps2 = " << eps2 << ")"
-          << (contact[k] ? "" : ", contact solve not converged") << "\n";
+          << " (eps1 = " << eps1 << "), C2 = " << c2[k] << " (eps2 = " << eps2
+          << ")" << (contact[k] ? "" : ", contact solve not converged") << "\n";
     return out.str();
   }
 } // namespace mpmcd

@@ -1,9 +1,8 @@
 // A disk resting on a wall under gravity, at dt = 1 us, 10 us and 100 us
-// (up to 200 times the elastic limit h/c), over 4 ms or 400 steps: the wall force
-// averaged over the second half of the run
-// equals the weight within 0.5%, and the centre does not sink (drift below
-// 1e-3 h over the run). A contact that behaved like a dashpot at large steps
-// would let the disk sink.
+// (up to 200 times the elastic limit h/c), over 4 ms or 400 steps: the wall
+// force averaged over the second half of the run equals the weight within 0.5%,
+// and the centre does not sink (drift below 1e-3 h over the run). A contact
+// that behaved like a dashpot at large steps would let the disk sink.
 
 #include "../tests.h"
 
@@ -19,8 +18,10 @@ main(int argc, char *argv[])
     {
       const std::string prm = R"(
 subsection Time
-  set End time  = )" + mpmcd::format_number(std::max(4e-3, 400 * dt)) + R"(
-  set Time step = )" + mpmcd::format_number(dt) + R"(
+  set End time  = )" + mpmcd::format_number(std::max(4e-3, 400 * dt)) +
+                              R"(
+  set Time step = )" + mpmcd::format_number(dt) +
+                              R"(
 end
 subsection Grid
   set Cell size    = 5e-5
@@ -58,15 +59,16 @@ end
       // Average over the second half of the run (the trapezoidal rule does
       // not damp the elastic oscillation of the disk, which starts
       // stress-free and sags onto the wall).
-      const unsigned int n = s.n_rows();
+      const unsigned int n     = s.n_rows();
       double             force = 0, drift = 0;
       unsigned int       count = 0;
       for (unsigned int r = n / 2; r < n; ++r, ++count)
         force += s.get("wall_floor_fy", r);
       force /= count;
       for (unsigned int r = 0; r < n; ++r)
-        drift = std::max(drift,
-                         std::abs(s.get("body_0_cy", r) - s.get("body_0_cy", 0)));
+        drift =
+          std::max(drift,
+                   std::abs(s.get("body_0_cy", r) - s.get("body_0_cy", 0)));
       std::cerr << dt << " force/weight - 1 = " << -force / weight - 1
                 << ", drift/h = " << drift / h << std::endl;
       deallog << "dt = " << dt << std::endl;

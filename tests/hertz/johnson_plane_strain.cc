@@ -1,7 +1,7 @@
 // Hertz contact of one disk between two plates in plane strain at
-// xi = 0.025 and dt = 1 us (GIMP shape functions): the plate force F(d) is within 5% of Johnson's law for
-// 0.005 R <= d <= 0.02 R, no material point passes a plate, and the run
-// needs few Newton iterations.
+// xi = 0.025 and dt = 1 us (GIMP shape functions): the plate force F(d) is
+// within 5% of Johnson's law for 0.005 R <= d <= 0.02 R, no material point
+// passes a plate, and the run needs few Newton iterations.
 
 #include "hertz_common.h"
 
@@ -29,7 +29,7 @@ main(int argc, char *argv[])
       min_distance = std::min({min_distance,
                                s.get("wall_bottom_min_distance", r),
                                s.get("wall_top_min_distance", r)});
-      max_newton = std::max(max_newton, s.get("newton_iterations", r));
+      max_newton   = std::max(max_newton, s.get("newton_iterations", r));
     }
   mpmcd_tests::check("no material point passes a plate", min_distance > 0);
   mpmcd_tests::check("at most 3 Newton iterations per step", max_newton <= 3);

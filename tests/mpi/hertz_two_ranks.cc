@@ -35,15 +35,17 @@ main(int argc, char *argv[])
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                         log;
-  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  const unsigned int                       rank =
+    dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
 
   mpmcd::Statistics serial;
   unsigned int      n_local = 0;
   if (rank == 0)
     serial = run(MPI_COMM_SELF, "run_serial", n_local);
   MPI_Barrier(MPI_COMM_WORLD);
-  const mpmcd::Statistics parallel = run(MPI_COMM_WORLD, "run_parallel", n_local);
-  const unsigned int      min_local =
+  const mpmcd::Statistics parallel =
+    run(MPI_COMM_WORLD, "run_parallel", n_local);
+  const unsigned int min_local =
     dealii::Utilities::MPI::min(n_local, MPI_COMM_WORLD);
 
   if (rank == 0)

@@ -1,12 +1,12 @@
 #ifndef mpmcd_body_body_dofs_h
 #define mpmcd_body_body_dofs_h
 
+#include <mpmcd/grid/background_grid.h>
+
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-
-#include <mpmcd/grid/background_grid.h>
 
 #include <vector>
 
@@ -31,9 +31,9 @@ namespace mpmcd
      * all ranks (duplicates allowed).
      */
     void
-    reinit(const BackgroundGrid<dim> &         grid,
-           const std::vector<std::uint64_t> &  all_cells,
-           const MPI_Comm                      mpi_communicator);
+    reinit(const BackgroundGrid<dim>        &grid,
+           const std::vector<std::uint64_t> &all_cells,
+           const MPI_Comm                    mpi_communicator);
 
     /**
      * Rebuild from the nodes that the body's points reach, gathered from
@@ -94,7 +94,7 @@ namespace mpmcd
      */
     void
     make_sparsity_pattern(const BackgroundGrid<dim> &grid,
-                          DynamicSparsityPattern &   dsp,
+                          DynamicSparsityPattern    &dsp,
                           const unsigned int         reach = 1) const;
 
   private:

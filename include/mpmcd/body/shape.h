@@ -151,8 +151,8 @@ namespace mpmcd
    */
   template <int dim>
   std::vector<SeedPoint<dim>>
-  seed_points(const Shape<dim> & shape,
-              const Point<dim> & grid_lower,
+  seed_points(const Shape<dim>  &shape,
+              const Point<dim>  &grid_lower,
               const double       h,
               const unsigned int points_per_direction);
 } // namespace mpmcd

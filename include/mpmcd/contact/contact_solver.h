@@ -95,7 +95,7 @@ namespace mpmcd
    */
   ContactSolverResult
   solve_contacts(const ContactProblem &problem,
-                 Vector<double> &      forces,
+                 Vector<double>       &forces,
                  const double          tolerance,
                  const unsigned int    max_sweeps);
 

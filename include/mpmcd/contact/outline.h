@@ -60,7 +60,7 @@ namespace mpmcd
      * misses the outline.
      */
     double
-    nearest_crossing(const Point<dim> &    origin,
+    nearest_crossing(const Point<dim>     &origin,
                      const Tensor<1, dim> &direction) const;
 
     /**

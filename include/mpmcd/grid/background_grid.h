@@ -53,10 +53,10 @@ namespace mpmcd
      * Create the grid covering the box [lower, upper] with cells of size
      * @p cell_size; the upper corner is moved up to a whole number of cells.
      */
-    BackgroundGrid(const MPI_Comm     mpi_communicator,
-                   const Point<dim> & lower,
-                   const Point<dim> & upper,
-                   const double       cell_size);
+    BackgroundGrid(const MPI_Comm    mpi_communicator,
+                   const Point<dim> &lower,
+                   const Point<dim> &upper,
+                   const double      cell_size);
 
     /**
      * The triangulation, distributed over the ranks by p4est.
@@ -170,10 +170,11 @@ namespace mpmcd
      * Cartesian).
      */
     void
-    shape_functions(const std::array<unsigned int, dim> &       c,
-                    const Point<dim> &                          p,
-                    std::array<double, nodes_per_cell> &        values,
-                    std::array<Tensor<1, dim>, nodes_per_cell> &gradients) const;
+    shape_functions(
+      const std::array<unsigned int, dim>        &c,
+      const Point<dim>                           &p,
+      std::array<double, nodes_per_cell>         &values,
+      std::array<Tensor<1, dim>, nodes_per_cell> &gradients) const;
 
     /**
      * The nodes that the shape functions of a material point at @p p reach,
@@ -186,10 +187,10 @@ namespace mpmcd
      * grid line.
      */
     unsigned int
-    point_support(const Point<dim> &                       p,
+    point_support(const Point<dim>                        &p,
                   const double                             half_width,
-                  std::array<NodeIndex, max_support> &     nodes,
-                  std::array<double, max_support> &        values,
+                  std::array<NodeIndex, max_support>      &nodes,
+                  std::array<double, max_support>         &values,
                   std::array<Tensor<1, dim>, max_support> &gradients) const;
 
   private:

@@ -36,7 +36,7 @@ namespace mpmcd
 
     double
     strain_energy_density(const SymmetricTensor<2, dim> &stress,
-                          const Tensor<2, dim> &         F) const override;
+                          const Tensor<2, dim>          &F) const override;
 
     double
     von_mises_stress(const SymmetricTensor<2, dim> &stress) const override;
@@ -51,11 +51,11 @@ namespace mpmcd
     set_moduli(const double E, const double nu, const bool plane_stress);
 
   private:
-    double                  youngs_modulus  = 1;
-    double                  poisson_ratio   = 0;
-    bool                    plane_stress    = true;
-    SymmetricTensor<4, dim> elasticity      = {};
-    SymmetricTensor<4, dim> compliance      = {};
+    double                  youngs_modulus = 1;
+    double                  poisson_ratio  = 0;
+    bool                    plane_stress   = true;
+    SymmetricTensor<4, dim> elasticity     = {};
+    SymmetricTensor<4, dim> compliance     = {};
 
     void
     compute_tensors();

@@ -81,7 +81,7 @@ namespace mpmcd
      */
     virtual double
     strain_energy_density(const SymmetricTensor<2, dim> &stress,
-                          const Tensor<2, dim> &         F) const = 0;
+                          const Tensor<2, dim>          &F) const = 0;
 
     /**
      * Von Mises stress, with the out-of-plane stress of the 2D model.
@@ -124,8 +124,8 @@ namespace mpmcd
     static void
     register_material(const std::string &name,
                       const std::string &description,
-                      const Declarer &   declare,
-                      const Creator &    create);
+                      const Declarer    &declare,
+                      const Creator     &create);
 
     /**
      * The names of all laws, separated by '|', for a Patterns::Selection.
@@ -176,23 +176,23 @@ namespace mpmcd
  * Register the material class @p classname under @p name with the
  * documentation @p description, for dim = 2 and 3.
  */
-#define MPMCD_REGISTER_MATERIAL(classname, name, description)               \
-  namespace                                                                 \
-  {                                                                         \
-    template <int dim>                                                      \
-    struct Register##classname                                              \
-    {                                                                       \
-      Register##classname()                                                 \
-      {                                                                     \
-        ::mpmcd::MaterialFactory<dim>::register_material(                   \
-          name,                                                             \
-          description,                                                      \
-          &::mpmcd::classname<dim>::declare_parameters,                              \
-          []() { return std::make_unique<::mpmcd::classname<dim>>(); });             \
-      }                                                                     \
-    };                                                                      \
-    const Register##classname<2> register_##classname##_2d;                 \
-    const Register##classname<3> register_##classname##_3d;                 \
+#define MPMCD_REGISTER_MATERIAL(classname, name, description)            \
+  namespace                                                              \
+  {                                                                      \
+    template <int dim>                                                   \
+    struct Register##classname                                           \
+    {                                                                    \
+      Register##classname()                                              \
+      {                                                                  \
+        ::mpmcd::MaterialFactory<dim>::register_material(                \
+          name,                                                          \
+          description,                                                   \
+          &::mpmcd::classname<dim>::declare_parameters,                  \
+          []() { return std::make_unique<::mpmcd::classname<dim>>(); }); \
+      }                                                                  \
+    };                                                                   \
+    const Register##classname<2> register_##classname##_2d;              \
+    const Register##classname<3> register_##classname##_3d;              \
   }
 
 #endif

@@ -79,14 +79,14 @@ namespace mpmcd
    */
   template <int dim>
   void
-  write_outlines(const std::string &                          filename,
+  write_outlines(const std::string                          &filename,
                  const std::vector<std::vector<Point<dim>>> &outlines);
 
   /**
    * Write a `.pvd` record of (time, file) pairs.
    */
   void
-  write_pvd(const std::string &                                 filename,
+  write_pvd(const std::string                                 &filename,
             const std::vector<std::pair<double, std::string>> &records);
 } // namespace mpmcd
 

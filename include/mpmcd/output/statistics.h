@@ -64,10 +64,10 @@ namespace mpmcd
     write_row(std::ostream &out, const unsigned int row) const;
 
   private:
-    std::vector<std::string>             names;
-    std::map<std::string, unsigned int>  index;
-    std::vector<std::vector<double>>     rows;
-    std::vector<double>                  current;
+    std::vector<std::string>            names;
+    std::map<std::string, unsigned int> index;
+    std::vector<std::vector<double>>    rows;
+    std::vector<double>                 current;
   };
 } // namespace mpmcd
 

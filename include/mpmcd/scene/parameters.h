@@ -1,11 +1,11 @@
 #ifndef mpmcd_scene_parameters_h
 #define mpmcd_scene_parameters_h
 
+#include <mpmcd/material/material.h>
+
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
-
-#include <mpmcd/material/material.h>
 
 #include <memory>
 #include <string>
@@ -81,7 +81,7 @@ namespace mpmcd
      * @p wall_names.
      */
     static void
-    declare_parameters(ParameterHandler &              prm,
+    declare_parameters(ParameterHandler               &prm,
                        const unsigned int              n_bodies,
                        const std::vector<std::string> &wall_names);
 
@@ -155,17 +155,17 @@ namespace mpmcd
   template <int dim>
   void
   read_parameters(
-    const std::string &                                     filename,
+    const std::string                                      &filename,
     const std::vector<std::pair<std::string, std::string>> &overrides,
-    ParameterHandler &                                      prm,
-    Parameters<dim> &                                       parameters);
+    ParameterHandler                                       &prm,
+    Parameters<dim>                                        &parameters);
 
   /**
    * Set the entry at @p path ("Section/Subsection/Name") of @p prm to
    * @p value, checking it against its pattern.
    */
   void
-  set_parameter(ParameterHandler & prm,
+  set_parameter(ParameterHandler  &prm,
                 const std::string &path,
                 const std::string &value);
 
