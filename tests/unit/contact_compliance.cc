@@ -238,6 +238,47 @@ namespace
               << std::endl;
     mpmcd_tests::check("G_nn <= dt/2 sum_k w_k^2 / m_k at every contact",
                        worst_ratio <= 1 + 1e-12);
+
+    // The contact problem is the step's: the end-of-step relative velocities
+    // of the nodes (against the walls' velocities) are v_free + G f, and
+    // satisfy Signorini and Coulomb with the step's bounds.
+    const auto    &problem = sim.get_contact_problem();
+    Vector<double> v(problem.free_velocity);
+    G.vmult_add(v, forces);
+    double consistency = 0, scale = 0, violation = 0;
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        Tensor<1, dim> rel = -parameters.walls[contacts[c].wall].velocity;
+        for (const auto &[k, w] : contacts[c].nodes_a)
+          for (unsigned int d = 0; d < dim; ++d)
+            rel[d] += w * field.velocity[k * dim + d];
+        for (unsigned int r = 0; r < 2; ++r)
+          {
+            consistency =
+              std::max(consistency,
+                       std::abs(rel * direction(c, r) - v[2 * c + r]));
+            scale = std::max(scale, std::abs(v[2 * c + r]));
+          }
+      }
+    const double tolerance = 1e-6 * scale;
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        const double f_n = forces[2 * c], f_t = forces[2 * c + 1];
+        const double gap = v[2 * c] - problem.lower_bound[c];
+        violation        = std::max(
+          {violation, -gap, f_n > 0 ? std::abs(gap) : 0., -f_n * 1e300});
+        if (std::abs(f_t) >
+            problem.friction[c] * f_n * (1 + 1e-9) + 1e-12 * std::abs(f_n))
+          violation = 1e300;
+      }
+    std::cout << "|v_end - (v_free + G f)| / max |v| = " << consistency / scale
+              << ", Signorini violation / max |v| = " << violation / scale
+              << std::endl;
+    mpmcd_tests::check("end-of-step relative velocities = v_free + G f "
+                       "(1e-8 max|v|)",
+                       consistency < 1e-8 * scale);
+    mpmcd_tests::check("they satisfy Signorini and Coulomb (1e-6 max|v|)",
+                       violation <= tolerance);
   }
 } // namespace
 
