@@ -55,6 +55,9 @@ main(int argc, char *argv[])
                                              style + "' (use prm or json)."));
               dealii::ParameterHandler prm;
               Parameters<2>::declare_parameters(prm, 1, {"bottom"});
+              prm.enter_subsection("Walls");
+              prm.set("Names", "bottom");
+              prm.leave_subsection();
               if (root)
                 prm.print_parameters(std::cout,
                                      style == "json" ?

@@ -380,12 +380,12 @@ namespace mpmcd
     // ---------------------------------------------------------------------
     /** @name State */
     /** @{ */
-    const Parameters<dim>  &parameters;
-    const ParameterHandler &prm;
-    MPI_Comm                mpi_communicator;
-    ConditionalOStream      pcout;
-    ConditionalOStream      timer_stream;
-    mutable TimerOutput     timer;
+    const Parameters<dim>       &parameters;
+    const ParameterHandler      &prm;
+    MPI_Comm                     mpi_communicator;
+    ConditionalOStream           pcout;
+    ConditionalOStream           timer_stream;
+    std::unique_ptr<TimerOutput> timer;
 
     BackgroundGrid<dim>             grid;
     Particles::ParticleHandler<dim> particle_handler;

@@ -80,14 +80,22 @@ namespace mpmcd
       {
         const Point<dim>    &p     = points[i];
         const Tensor<1, dim> e     = points[(i + 1) % n] - p;
+        const Tensor<1, dim> w     = p - origin;
         const double         denom = cross(direction, e);
-        if (std::abs(denom) < 1e-300)
-          continue;
-        const Tensor<1, dim> w = p - origin;
+        const double         scale = e.norm();
+        if (std::abs(denom) <= 1e-12 * scale)
+          {
+            // A segment along the line: its end points are crossings.
+            if (std::abs(cross(w, direction)) <= 1e-12 * scale)
+              for (const double t : {w * direction, (w + e) * direction})
+                if (std::abs(t) < std::abs(best))
+                  best = t;
+            continue;
+          }
         // origin + t d = p + s e
         const double t = cross(w, e) / denom;
         const double s = cross(w, direction) / denom;
-        if (s >= 0 && s < 1 && std::abs(t) < std::abs(best))
+        if (s >= -1e-12 && s <= 1 + 1e-12 && std::abs(t) < std::abs(best))
           best = t;
       }
     return best;

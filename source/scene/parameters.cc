@@ -4,6 +4,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -111,15 +112,16 @@ namespace mpmcd
                         "to a whole number of cells.");
       prm.declare_entry(
         "Shape functions",
-        "gimp",
+        "linear",
         Patterns::Selection("linear|gimp"),
         "How material points see the grid: 'linear', the Q1 functions of "
         "the cell a point is in (the paper's MPM); 'gimp', the Q1 functions "
         "averaged over the point's square domain (uGIMP, half width "
         "h/(2 n) for n points per cell and direction), which reach 3 nodes "
         "per direction and do not jump when a point crosses a grid line "
-        "(the default: it removes the force jumps of the cell-crossing "
-        "error, see doc/design.md).");
+        "(it removes the force jumps of the cell-crossing error; near a "
+        "wall that cuts a point's domain it is measured 6-7% too soft, see "
+        "doc/design.md).");
     }
     prm.leave_subsection();
 
@@ -526,7 +528,7 @@ namespace mpmcd
   {
     {
       std::ifstream in(filename);
-      AssertThrow(in.good(),
+      AssertThrow(std::filesystem::is_regular_file(filename) && in.good(),
                   ExcMessage("Cannot open the parameter file '" + filename +
                              "': no such file, or not readable."));
     }

@@ -25,10 +25,6 @@ namespace mpmcd
     , timer_stream(std::cout,
                    Utilities::MPI::this_mpi_process(mpi_communicator) == 0 &&
                      parameters.timer_summary)
-    , timer(mpi_communicator,
-            timer_stream,
-            TimerOutput::never,
-            TimerOutput::wall_times)
     , grid(mpi_communicator,
            parameters.grid_lower,
            parameters.grid_upper,
@@ -45,6 +41,12 @@ namespace mpmcd
   {
     validate_scene();
     seed_bodies();
+    // Created last, so that a scene rejected above leaves no timer to
+    // report during the unwinding.
+    timer = std::make_unique<TimerOutput>(mpi_communicator,
+                                          timer_stream,
+                                          TimerOutput::never,
+                                          TimerOutput::wall_times);
   }
 
 
@@ -76,16 +78,20 @@ namespace mpmcd
                                  "the background grid."));
 
         for (const auto &wall : parameters.walls)
-          for (const auto &p : shape->outline(h / 4))
-            AssertThrow((p - wall.point) * wall.normal >= -1e-9 * h,
+          {
+            double depth = 0;
+            for (const auto &p : shape->outline(h / 4))
+              depth = std::max(depth, -((p - wall.point) * wall.normal));
+            AssertThrow(depth <= 1e-9 * h,
                         ExcMessage(
                           "Body " + std::to_string(b) + " ('" + section +
                           "') overlaps the wall '" + wall.name +
                           "' at the start: its outline lies " +
-                          format_number(-(p - wall.point) * wall.normal) +
+                          format_number(depth) +
                           " m behind the plane. Move the body or the wall "
                           "('Walls/" +
                           wall.name + "/Point') so that they at most touch."));
+          }
         AssertThrow(body.points_per_direction >= 1, ExcInternalError());
       }
     AssertThrow(parameters.bodies.size() > 0,
@@ -242,24 +248,24 @@ namespace mpmcd
     while (step < last_step)
       {
         {
-          TimerOutput::Scope t(timer, "1 transfer to grid");
+          TimerOutput::Scope t(*timer, "1 transfer to grid");
           setup_body_dofs();
           compute_point_cache();
           particles_to_grid();
         }
         {
-          TimerOutput::Scope t(timer, "2 contact detection");
+          TimerOutput::Scope t(*timer, "2 contact detection");
           find_contacts();
         }
         solve_time_step();
         {
-          TimerOutput::Scope t(timer, "5 transfer to points");
+          TimerOutput::Scope t(*timer, "5 transfer to points");
           grid_to_particles();
         }
         time += dt;
         ++step;
         {
-          TimerOutput::Scope t(timer, "6 output");
+          TimerOutput::Scope t(*timer, "6 output");
           record_statistics();
           if (parameters.output_interval > 0 &&
               step % parameters.output_interval == 0)
@@ -273,7 +279,7 @@ namespace mpmcd
     pcout << "Output written to " << parameters.output_directory << "/"
           << std::endl;
     if (parameters.timer_summary)
-      timer.print_summary();
+      timer->print_summary();
   }
 
 

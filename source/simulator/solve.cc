@@ -50,18 +50,18 @@ namespace mpmcd
     for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)
       {
         {
-          TimerOutput::Scope t(timer, "3 assembly and factorisation");
+          TimerOutput::Scope t(*timer, "3 assembly and factorisation");
           assemble_residual();
           if (k == 1 || !tangent_constant)
             assemble_and_factorise_tangent();
         }
         if (!contacts.empty() && (k == 1 || !tangent_constant))
           {
-            TimerOutput::Scope t(timer, "4 contact compliance");
+            TimerOutput::Scope t(*timer, "4 contact compliance");
             assemble_contact_compliance();
           }
         {
-          TimerOutput::Scope t(timer, "3 linear solve");
+          TimerOutput::Scope t(*timer, "3 linear solve");
           for (unsigned int b = 0; b < nb; ++b)
             solve_linear(b, fields[b].residual, free_increment[b]);
         }
@@ -71,7 +71,7 @@ namespace mpmcd
           fields[b].contact_force = 0;
         if (!contacts.empty())
           {
-            TimerOutput::Scope          t(timer, "4 contact solve");
+            TimerOutput::Scope          t(*timer, "4 contact solve");
             std::vector<Vector<double>> v_free(nb);
             for (unsigned int b = 0; b < nb; ++b)
               {
@@ -96,7 +96,7 @@ namespace mpmcd
 
         double norm_square = 0, energy = 0, u_square = 0;
         {
-          TimerOutput::Scope t(timer, "3 linear solve");
+          TimerOutput::Scope t(*timer, "3 linear solve");
           for (unsigned int b = 0; b < nb; ++b)
             {
               BodyField<dim> &field = fields[b];
