@@ -28,7 +28,11 @@ namespace mpmcd
       return lower_bound.size();
     }
 
-    /** The compliance G, 2 n_contacts x 2 n_contacts, symmetric. */
+    /**
+     * The compliance G, 2 n_contacts x 2 n_contacts: symmetric, except that
+     * the tangential columns of frictionless contacts are left zero (never
+     * used).
+     */
     FullMatrix<double> compliance;
     /** Free relative velocities, 2 n_contacts. */
     Vector<double> free_velocity;
