@@ -390,16 +390,14 @@ namespace mpmcd
     BackgroundGrid<dim>             grid;
     Particles::ParticleHandler<dim> particle_handler;
     std::vector<Outline<dim>>       outlines;
-    std::vector<double>             body_initial_mass;
     types::particle_index           n_initial_particles;
 
     std::vector<BodyField<dim>>  fields;
     std::vector<PointCache<dim>> cache;
 
-    std::vector<ContactPoint<dim>>   contacts;
-    ContactProblem                   contact_problem;
-    Vector<double>                   contact_forces;
-    std::vector<std::vector<double>> contact_columns;
+    std::vector<ContactPoint<dim>> contacts;
+    ContactProblem                 contact_problem;
+    Vector<double>                 contact_forces;
     std::map<std::tuple<unsigned int, unsigned int, NodeIndex>,
              std::pair<double, double>>
       previous_forces;

@@ -112,7 +112,6 @@ namespace mpmcd
     std::vector<std::vector<double>> properties;
 
     outlines.resize(parameters.bodies.size());
-    body_initial_mass.assign(parameters.bodies.size(), 0.);
     for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
       {
         const auto                 &body = parameters.bodies[b];
@@ -128,7 +127,6 @@ namespace mpmcd
                                        body.points_per_direction);
         for (const auto &seed : seeds)
           {
-            body_initial_mass[b] += body.density * seed.volume;
             std::vector<double> prop(P::n_properties, 0.);
             prop[P::mass]           = body.density * seed.volume;
             prop[P::volume]         = seed.volume;
