@@ -84,12 +84,19 @@ namespace mpmcd
     Vector<double> acceleration;
     /** External (body) force. */
     Vector<double> external_force;
+    /**
+     * Mass gradient sum_p m_p grad N_i(x_p), per dof (entry k dim + d is
+     * component d at node k); it points out of the body.
+     */
+    Vector<double> mass_gradient;
     /** Displacement over the step, the Newton unknown. */
     Vector<double> displacement;
     /** Residual without contact forces at the current iterate. */
     Vector<double> residual;
     /** Nodal contact force at the current iterate. */
     Vector<double> contact_force;
+    /** Velocity change of the contact impulses at the start of the step. */
+    Vector<double> impulse_velocity;
     /** Tangent K = K_material + 4/dt^2 M. */
     TrilinosWrappers::SparseMatrix matrix;
     /** Solver control of the linear solver. */
@@ -190,6 +197,12 @@ namespace mpmcd
     get_body_field(const unsigned int b) const;
 
     /**
+     * The outline of body @p b (for tests).
+     */
+    const Outline<dim> &
+    get_outline(const unsigned int b) const;
+
+    /**
      * The contacts of the current step (for tests).
      */
     const std::vector<ContactPoint<dim>> &
@@ -200,6 +213,13 @@ namespace mpmcd
      */
     const Vector<double> &
     get_contact_forces() const;
+
+    /**
+     * Contact impulses (normal, tangential per contact) at the start of the
+     * current step ('Contact/Gap rule = inelastic'; zero otherwise).
+     */
+    const Vector<double> &
+    get_contact_impulses() const;
 
     /**
      * The contact problem of the last Newton iteration (for tests).
@@ -287,6 +307,31 @@ namespace mpmcd
      */
     void
     find_wall_contacts(const unsigned int b, const unsigned int w);
+
+    /**
+     * Contacts between body @p b and wall @p w on the body's outline: one at
+     * every marker within the activation distance of the wall.
+     */
+    void
+    find_wall_outline_contacts(const unsigned int b, const unsigned int w);
+
+    /**
+     * Contacts between bodies: at every node where two or more bodies have
+     * mass, one candidate per pair, with the normal from the mass gradients
+     * and the gap between the outlines along it.
+     */
+    void
+    find_body_contacts();
+
+    /**
+     * Under the 'inelastic' gap rule: the impulses at the start of the step
+     * that stop the contacts which would otherwise have to bounce back
+     * (their start velocity closes more than the gap), with the lumped-mass
+     * compliance of an instant, Signorini and Coulomb; they change the
+     * bodies' start velocities.
+     */
+    void
+    apply_contact_impacts();
     /** @} */
 
     // ---------------------------------------------------------------------
@@ -348,6 +393,18 @@ namespace mpmcd
     /** @{ */
 
     /**
+     * The weights that interpolate body @p b's nodal field at @p x: Q1 over
+     * the nodes of x's cell where the body has mass, normalised to sum 1
+     * (empty if it has none). Outline markers move, and wall contacts on
+     * them see the body's velocity, through these weights.
+     */
+    void
+    interpolation_weights(
+      const unsigned int                            b,
+      const Point<dim>                             &x,
+      std::vector<std::pair<unsigned int, double>> &weights) const;
+
+    /**
      * Update the points from the converged step and move the outlines.
      */
     void
@@ -398,6 +455,7 @@ namespace mpmcd
     std::vector<ContactPoint<dim>> contacts;
     ContactProblem                 contact_problem;
     Vector<double>                 contact_forces;
+    Vector<double>                 contact_impulses;
     std::map<std::tuple<unsigned int, unsigned int, NodeIndex>,
              std::pair<double, double>>
       previous_forces;
@@ -413,6 +471,7 @@ namespace mpmcd
     std::vector<std::pair<double, std::string>> particle_records;
     std::vector<std::pair<double, std::string>> grid_records;
     std::vector<std::pair<double, std::string>> outline_records;
+    std::vector<std::pair<double, std::string>> contact_records;
     std::chrono::steady_clock::time_point       start_wall_time;
     std::chrono::steady_clock::time_point       last_progress;
     /** @} */

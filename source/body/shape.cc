@@ -4,6 +4,7 @@
 #include <deal.II/base/numbers.h>
 
 #include <cmath>
+#include <limits>
 
 namespace mpmcd
 {
@@ -63,8 +64,11 @@ namespace mpmcd
   Disk<dim>::outline(const double spacing) const
   {
     AssertThrow(dim == 2, ExcNotImplemented());
+    // A multiple of four, so that the extreme points in x and y are
+    // markers: a disk placed on an axis-parallel wall touches it exactly.
     const unsigned int n =
-      std::max<unsigned int>(16, std::ceil(2 * numbers::PI * radius / spacing));
+      4 * std::max<unsigned int>(
+            4, std::ceil(2 * numbers::PI * radius / spacing / 4));
     std::vector<Point<dim>> points(n);
     for (unsigned int i = 0; i < n; ++i)
       {
@@ -147,6 +151,93 @@ namespace mpmcd
         for (unsigned int i = 0; i < n; ++i)
           points.push_back(a + (b - a) * (double(i) / n));
       }
+    return points;
+  }
+
+
+
+  template <int dim>
+  RotatedShape<dim>::RotatedShape(std::unique_ptr<Shape<dim>> shape,
+                                  const double                angle)
+    : shape(std::move(shape))
+    , angle(angle)
+  {
+    AssertThrow(dim == 2, ExcNotImplemented());
+    // The bounding box of the turned outline, widened by the outline's
+    // chord error.
+    const Point<dim> bl = this->shape->bounding_box_lower();
+    const Point<dim> bu = this->shape->bounding_box_upper();
+    const double     spacing = 1e-3 * bl.distance(bu);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        lower[d] = std::numeric_limits<double>::max();
+        upper[d] = -std::numeric_limits<double>::max();
+      }
+    for (const auto &p : outline(spacing))
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          lower[d] = std::min(lower[d], p[d] - spacing);
+          upper[d] = std::max(upper[d], p[d] + spacing);
+        }
+  }
+
+
+
+  template <int dim>
+  Point<dim>
+  RotatedShape<dim>::rotate(const Point<dim> &p, const double a) const
+  {
+    Point<dim> r;
+    r[0] = std::cos(a) * p[0] - std::sin(a) * p[1];
+    r[1] = std::sin(a) * p[0] + std::cos(a) * p[1];
+    return r;
+  }
+
+
+
+  template <int dim>
+  bool
+  RotatedShape<dim>::contains(const Point<dim> &p) const
+  {
+    return shape->contains(rotate(p, -angle));
+  }
+
+
+
+  template <int dim>
+  Point<dim>
+  RotatedShape<dim>::bounding_box_lower() const
+  {
+    return lower;
+  }
+
+
+
+  template <int dim>
+  Point<dim>
+  RotatedShape<dim>::bounding_box_upper() const
+  {
+    return upper;
+  }
+
+
+
+  template <int dim>
+  double
+  RotatedShape<dim>::measure() const
+  {
+    return shape->measure();
+  }
+
+
+
+  template <int dim>
+  std::vector<Point<dim>>
+  RotatedShape<dim>::outline(const double spacing) const
+  {
+    std::vector<Point<dim>> points = shape->outline(spacing);
+    for (auto &p : points)
+      p = rotate(p, angle);
     return points;
   }
 
@@ -249,6 +340,8 @@ namespace mpmcd
   template class Disk<3>;
   template class Rectangle<2>;
   template class Rectangle<3>;
+  template class RotatedShape<2>;
+  template class RotatedShape<3>;
   template std::vector<SeedPoint<2>>
   seed_points(const Shape<2> &, const Point<2> &, double, unsigned int);
   template std::vector<SeedPoint<3>>

@@ -1,3 +1,4 @@
+#include <mpmcd/body/shape.h>
 #include <mpmcd/scene/parameters.h>
 
 #include <deal.II/base/exceptions.h>
@@ -175,18 +176,56 @@ namespace mpmcd
                         "a Newton iteration counts as not converged.");
       prm.declare_entry(
         "Gap rule",
-        "displacement",
-        Patterns::Selection("clipped|full|displacement"),
+        "inelastic",
+        Patterns::Selection("clipped|full|displacement|inelastic"),
         "How the geometric gap g enters the Signorini condition on the "
         "end-of-step normal velocity v_n: 'clipped' v_n >= -max(g,0)/dt; "
         "'full' v_n >= -g/dt; 'displacement' the trapezoidal step "
-        "displacement closes at most the gap, dt/2 (v_n^n + v_n) >= -g.");
+        "displacement closes at most the gap, dt/2 (v_n^n + v_n) >= -g (a "
+        "contact closing faster bounces back elastically); 'inelastic' the "
+        "displacement rule after an inelastic impact at the start of the "
+        "step that slows every contact whose start velocity v_n^n would "
+        "close more than the gap to v_n^n = -2 max(g,0)/dt (lumped-mass "
+        "impulses with Signorini and Coulomb), so that it ends touching, "
+        "at rest, instead of bouncing.");
       prm.declare_entry("Activation distance",
                         "1",
                         Patterns::Double(0),
                         "A node becomes a candidate contact when the gap "
                         "between the outlines at it is below this many cell "
                         "sizes.");
+      prm.declare_entry(
+        "Wall points per cell",
+        "1",
+        Patterns::Integer(1, 64),
+        "With 'Wall contacts = grid lines': contact points per cell along a "
+        "wall, one where the wall crosses a grid line and the others equally "
+        "spaced up to the next line (their velocity interpolated between the "
+        "two crossings'), so that a curved body cannot sag between grid "
+        "lines; 1 puts contacts at the grid lines only.");
+      prm.declare_entry(
+        "Outline spacing",
+        "0.125",
+        Patterns::Double(0),
+        "Spacing of the outline markers seeded on each body's shape, in cell "
+        "sizes; where an outline stretches, markers are inserted to keep the "
+        "spacing below twice this. Must be positive.");
+      prm.declare_entry(
+        "Wall contacts",
+        "grid lines",
+        Patterns::Selection("grid lines|outline"),
+        "Where a body touches a wall: 'outline' at each outline marker near "
+        "the wall (gap: the marker's distance to the plane; velocity: the "
+        "body's, interpolated at the marker); 'grid lines' where the wall "
+        "crosses the grid lines most perpendicular to it (gap: along the "
+        "normal to the outline; velocity interpolated between the nodes on "
+        "either side of the wall).");
+      prm.declare_entry("Friction coefficient",
+                        "0",
+                        Patterns::Double(0),
+                        "Coulomb friction coefficient between two bodies "
+                        "(each wall has its own, in its subsection of "
+                        "'Walls'). Zero skips all friction work.");
     }
     prm.leave_subsection();
 
@@ -195,7 +234,27 @@ namespace mpmcd
       prm.declare_entry("Gravity",
                         zero_vector<dim>(),
                         vector_pattern<dim>(),
-                        "Gravitational acceleration [m/s^2].");
+                        "Gravitational acceleration [m/s^2], in the lab "
+                        "frame.");
+      prm.declare_entry(
+        "Incline angle",
+        "0",
+        Patterns::Double(-90, 90),
+        "The scene's geometry (bodies, walls, their points, normals and "
+        "velocities) is given in the frame of an incline: x along the slope, "
+        "y normal to it. This is the slope's angle above the horizontal, in "
+        "degrees (positive: the slope descends towards -x). Zero: the frame "
+        "is the lab's.");
+      prm.declare_entry(
+        "Incline method",
+        "rotate geometry",
+        Patterns::Selection("rotate geometry|rotate gravity"),
+        "How the incline is made: 'rotate geometry' turns the geometry by the "
+        "angle about the origin onto the grid (a wall along the slope cuts "
+        "the grid's cells); 'rotate gravity' keeps the geometry on the grid "
+        "and turns gravity by minus the angle instead (the same physics, "
+        "with walls along grid lines). 'Grid/Lower corner' and 'Grid/Upper "
+        "corner' are always the grid's own coordinates.");
     }
     prm.leave_subsection();
 
@@ -315,6 +374,20 @@ namespace mpmcd
 
 
   template <int dim>
+  std::unique_ptr<Shape<dim>>
+  BodyParameters<dim>::create_shape() const
+  {
+    if (shape == "disk")
+      return std::make_unique<Disk<dim>>(center, radius);
+    auto rectangle = std::make_unique<Rectangle<dim>>(lower, upper);
+    if (rotation == 0)
+      return rectangle;
+    return std::make_unique<RotatedShape<dim>>(std::move(rectangle), rotation);
+  }
+
+
+
+  template <int dim>
   void
   Parameters<dim>::parse_parameters(ParameterHandler &prm)
   {
@@ -357,10 +430,18 @@ namespace mpmcd
     max_contact_sweeps  = prm.get_integer("Max sweeps");
     gap_rule            = prm.get("Gap rule");
     activation_distance = prm.get_double("Activation distance");
+    body_friction       = prm.get_double("Friction coefficient");
+    wall_contacts       = prm.get("Wall contacts");
+    outline_spacing     = prm.get_double("Outline spacing");
+    wall_points_per_cell = prm.get_integer("Wall points per cell");
     prm.leave_subsection();
+    require(outline_spacing > 0,
+            "Parameter 'Contact/Outline spacing' must be positive.");
 
     prm.enter_subsection("Physics");
-    gravity = get_vector<dim>(prm, "Gravity");
+    gravity        = get_vector<dim>(prm, "Gravity");
+    incline_angle  = prm.get_double("Incline angle") * numbers::PI / 180;
+    incline_method = prm.get("Incline method");
     prm.leave_subsection();
 
     prm.enter_subsection("Bodies");
@@ -431,6 +512,35 @@ namespace mpmcd
         walls.push_back(wall);
       }
     prm.leave_subsection();
+
+    // The incline: the geometry was given in the incline's frame.
+    if (incline_angle != 0)
+      {
+        AssertThrow(dim == 2, ExcNotImplemented());
+        const auto rotate = [](const Tensor<1, dim> &v, const double angle) {
+          Tensor<1, dim> r;
+          r[0] = std::cos(angle) * v[0] - std::sin(angle) * v[1];
+          r[1] = std::sin(angle) * v[0] + std::cos(angle) * v[1];
+          return r;
+        };
+        if (incline_method == "rotate geometry")
+          {
+            for (auto &body : bodies)
+              {
+                body.center   = Point<dim>(rotate(body.center, incline_angle));
+                body.velocity = rotate(body.velocity, incline_angle);
+                body.rotation = incline_angle;
+              }
+            for (auto &wall : walls)
+              {
+                wall.point    = Point<dim>(rotate(wall.point, incline_angle));
+                wall.normal   = rotate(wall.normal, incline_angle);
+                wall.velocity = rotate(wall.velocity, incline_angle);
+              }
+          }
+        else
+          gravity = rotate(gravity, -incline_angle);
+      }
 
     prm.enter_subsection("Output");
     output_directory = prm.get("Directory");
@@ -568,6 +678,8 @@ namespace mpmcd
 
 
 
+  template struct BodyParameters<2>;
+  template struct BodyParameters<3>;
   template struct Parameters<2>;
   template struct Parameters<3>;
   template void

@@ -1,6 +1,9 @@
 #include <mpmcd/simulator.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 namespace mpmcd
 {
@@ -9,9 +12,20 @@ namespace mpmcd
   Simulator<dim>::find_contacts()
   {
     contacts.clear();
+    contact_sweeps = 0;
     for (unsigned int b = 0; b < fields.size(); ++b)
       for (unsigned int w = 0; w < parameters.walls.size(); ++w)
-        find_wall_contacts(b, w);
+        if (parameters.wall_contacts == "outline")
+          find_wall_outline_contacts(b, w);
+        else
+          find_wall_contacts(b, w);
+    // No contact search with one body.
+    if (fields.size() > 1)
+      find_body_contacts();
+
+    contact_impulses.reinit(2 * contacts.size());
+    if (parameters.gap_rule == "inelastic")
+      apply_contact_impacts();
 
     // The Signorini bounds of the step, from the gaps and the velocities at
     // its start.
@@ -35,6 +49,96 @@ namespace mpmcd
           bound = -2 * g / dt - v_start[2 * c];
         contact_problem.lower_bound[c] = bound;
         contact_problem.friction[c]    = contacts[c].friction;
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::apply_contact_impacts()
+  {
+    const unsigned int nb = fields.size();
+    const unsigned int n  = contacts.size();
+    for (auto &field : fields)
+      field.impulse_velocity.reinit(field.velocity.size());
+
+    // Contacts whose start velocity would close more than the gap within the
+    // step, with zero end velocity: under the displacement rule they would
+    // have to bounce back.
+    std::vector<Vector<double>> v(nb);
+    for (unsigned int b = 0; b < nb; ++b)
+      v[b] = fields[b].velocity;
+    const Vector<double> v_start = relative_velocities(v);
+    ContactProblem       impact;
+    impact.lower_bound.resize(n);
+    impact.friction.resize(n);
+    bool any = false;
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        impact.lower_bound[c] = -2 * std::max(contacts[c].gap, 0.) / dt;
+        impact.friction[c]    = contacts[c].friction;
+        any = any || v_start[2 * c] < impact.lower_bound[c];
+      }
+    if (!any)
+      return;
+
+    // The instantaneous compliance W = H M^-1 H^T of the lumped masses: the
+    // contacts couple where they share a node of a body.
+    std::map<std::pair<unsigned int, unsigned int>,
+             std::vector<std::pair<unsigned int, double>>>
+      at_node;
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        for (const auto &[k, w] : contacts[c].nodes_a)
+          at_node[{contacts[c].body_a, k}].emplace_back(c, w);
+        for (const auto &[k, w] : contacts[c].nodes_b)
+          at_node[{contacts[c].body_b, k}].emplace_back(c, -w);
+      }
+    impact.compliance.reinit(2 * n, 2 * n);
+    for (const auto &[node, list] : at_node)
+      {
+        const double m = fields[node.first].mass[node.second * dim];
+        if (m <= 0)
+          continue;
+        for (const auto &[c, w] : list)
+          for (const auto &[c2, w2] : list)
+            for (unsigned int r = 0; r < 2; ++r)
+              for (unsigned int r2 = 0; r2 < 2; ++r2)
+                {
+                  if ((r == 1 && contacts[c].friction == 0) ||
+                      (r2 == 1 && contacts[c2].friction == 0))
+                    continue;
+                  const Tensor<1, dim> &d =
+                    r == 0 ? contacts[c].normal : contacts[c].tangent;
+                  const Tensor<1, dim> &d2 =
+                    r2 == 0 ? contacts[c2].normal : contacts[c2].tangent;
+                  impact.compliance(2 * c + r, 2 * c2 + r2) +=
+                    w * w2 * (d * d2) / m;
+                }
+      }
+    impact.free_velocity = v_start;
+
+    // The impulses are a velocity correction: where redundant contacts
+    // (several sharing the same nodes) keep the forces from settling, the
+    // velocities have, and the last sweep's forces are used.
+    const ContactSolverResult result =
+      solve_contacts(impact,
+                     contact_impulses,
+                     parameters.contact_tolerance,
+                     std::min(parameters.max_contact_sweeps, 1000u));
+    contact_sweeps += result.sweeps;
+
+    // The impulses change the nodal velocities at the start of the step.
+    for (unsigned int b = 0; b < nb; ++b)
+      {
+        Vector<double> nodal;
+        contact_nodal_forces(b, contact_impulses, nodal);
+        BodyField<dim> &field = fields[b];
+        for (unsigned int i = 0; i < nodal.size(); ++i)
+          if (field.mass[i] > 0)
+            field.impulse_velocity[i] = nodal[i] / field.mass[i];
+        field.velocity += field.impulse_velocity;
       }
   }
 
@@ -68,11 +172,18 @@ namespace mpmcd
         last         = std::max(last, c[a]);
       }
 
+    // Per grid line: where the wall crosses it and the interpolation of the
+    // body's velocity there (empty if the body has no nodes to give it).
+    std::vector<Point<dim>>                                   crossing;
+    std::vector<std::vector<std::pair<unsigned int, double>>> weights;
     for (unsigned int i = first; i <= last; ++i)
       {
         Point<dim> x;
-        x[a]                = grid.lower_corner()[a] + i * h;
-        x[m]                = plane[m] - n[a] * (x[a] - plane[a]) / n[m];
+        x[a] = grid.lower_corner()[a] + i * h;
+        x[m] = plane[m] - n[a] * (x[a] - plane[a]) / n[m];
+        crossing.push_back(x);
+        weights.emplace_back();
+        auto        &nodes  = weights.back();
         const double s_real = (x[m] - grid.lower_corner()[m]) / h;
         if (s_real < -1e-12 || s_real > grid.n_cells(m) + 1e-12)
           continue;
@@ -100,15 +211,13 @@ namespace mpmcd
           return field.dofs.node(grid.node_index(coordinates));
         };
         // Rows on the body's side of the line and beyond it.
-        const int    inward   = n[m] > 0 ? 1 : -1;
-        const long   near_row = inward > 0 ? j + 1 : j;
-        const long   far_row  = inward > 0 ? j : j + 1;
-        const double w_near   = inward > 0 ? s : 1 - s;
-        const double w_far    = 1 - w_near;
-
-        ContactPoint<dim>  contact;
-        const unsigned int k_near = body_node(near_row);
-        const unsigned int k_far  = body_node(far_row);
+        const int          inward   = n[m] > 0 ? 1 : -1;
+        const long         near_row = inward > 0 ? j + 1 : j;
+        const long         far_row  = inward > 0 ? j : j + 1;
+        const double       w_near   = inward > 0 ? s : 1 - s;
+        const double       w_far    = 1 - w_near;
+        const unsigned int k_near   = body_node(near_row);
+        const unsigned int k_far    = body_node(far_row);
         if (w_far == 0 || (k_far != numbers::invalid_unsigned_int &&
                            k_near != numbers::invalid_unsigned_int))
           {
@@ -116,42 +225,197 @@ namespace mpmcd
               {
                 if (k_near == numbers::invalid_unsigned_int)
                   continue;
-                contact.nodes_a.emplace_back(k_near, w_near);
+                nodes.emplace_back(k_near, w_near);
               }
             if (w_far > 0)
-              contact.nodes_a.emplace_back(k_far, w_far);
+              nodes.emplace_back(k_far, w_far);
           }
         else if (k_near != numbers::invalid_unsigned_int)
           {
             const unsigned int k_next = body_node(near_row + inward);
             if (k_next != numbers::invalid_unsigned_int)
               {
-                contact.nodes_a.emplace_back(k_near, w_near + 2 * w_far);
-                contact.nodes_a.emplace_back(k_next, -w_far);
+                nodes.emplace_back(k_near, w_near + 2 * w_far);
+                nodes.emplace_back(k_next, -w_far);
               }
             else
-              contact.nodes_a.emplace_back(k_near, 1.);
+              nodes.emplace_back(k_near, 1.);
           }
         else if (k_far != numbers::invalid_unsigned_int && w_near == 0)
-          contact.nodes_a.emplace_back(k_far, 1.);
-        else
-          continue;
+          nodes.emplace_back(k_far, 1.);
+      }
 
-        const double gap = outlines[b].nearest_crossing(x, n);
-        if (!std::isfinite(gap) || gap > parameters.activation_distance * h)
-          continue;
+    // Contact points at the crossings and, between two crossings that both
+    // have velocities, at equally spaced points along the wall, whose
+    // velocity is interpolated linearly between the crossings': the curved
+    // outline does not sag between grid lines, and where it does not touch
+    // in between, the extra points are redundant.
+    const unsigned int per_cell = parameters.wall_points_per_cell;
+    for (unsigned int l = 0; l < crossing.size(); ++l)
+      for (unsigned int q = 0; q < per_cell; ++q)
+        {
+          if (weights[l].empty() ||
+              (q > 0 && (l + 1 == crossing.size() || weights[l + 1].empty())))
+            continue;
+          const double      xi = double(q) / per_cell;
+          ContactPoint<dim> contact;
+          Point<dim>        x = crossing[l];
+          for (const auto &[k, weight] : weights[l])
+            contact.nodes_a.emplace_back(k, (1 - xi) * weight);
+          if (q > 0)
+            {
+              x = x + xi * (crossing[l + 1] - crossing[l]);
+              for (const auto &[k, weight] : weights[l + 1])
+                contact.nodes_a.emplace_back(k, xi * weight);
+            }
 
+          const double gap = outlines[b].nearest_crossing(x, n);
+          if (!std::isfinite(gap) || gap > parameters.activation_distance * h)
+            continue;
+
+          contact.body_a     = b;
+          contact.body_b     = numbers::invalid_unsigned_int;
+          contact.wall       = w;
+          contact.location   = x;
+          contact.normal     = n;
+          contact.tangent[0] = -n[1];
+          contact.tangent[1] = n[0];
+          contact.gap        = gap;
+          contact.friction   = wall.friction;
+          contact.key        = std::make_tuple(b,
+                                        fields.size() + w,
+                                        NodeIndex((first + l) * per_cell + q));
+          contacts.push_back(contact);
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::find_wall_outline_contacts(const unsigned int b,
+                                             const unsigned int w)
+  {
+    const WallParameters<dim> &wall = parameters.walls[w];
+    if (fields[b].dofs.n_nodes() == 0)
+      return;
+    const double         h     = grid.cell_size();
+    const Point<dim>     plane = wall.point + wall.velocity * time;
+    const Tensor<1, dim> n     = wall.normal;
+
+    // One contact per grid cell that holds outline markers near the wall:
+    // at the marker closest to the wall (more would constrain the few nodes
+    // of a cell many times over). The gap is the marker's distance to the
+    // plane; the body's velocity is interpolated at the marker, as the
+    // marker itself moves.
+    const auto                             &markers = outlines[b].markers();
+    std::map<NodeIndex, std::pair<double, unsigned int>> closest;
+    for (unsigned int i = 0; i < markers.size(); ++i)
+      {
+        const double gap = (markers[i] - plane) * n;
+        if (gap > parameters.activation_distance * h)
+          continue;
+        const NodeIndex cell = grid.cell_index(grid.cell_coordinates(markers[i]));
+        const auto      it   = closest.find(cell);
+        if (it == closest.end() || gap < it->second.first)
+          closest[cell] = {gap, i};
+      }
+    for (const auto &[cell, entry] : closest)
+      {
+        const auto [gap, i] = entry;
+        ContactPoint<dim> contact;
+        interpolation_weights(b, markers[i], contact.nodes_a);
+        if (contact.nodes_a.empty())
+          continue;
         contact.body_a     = b;
         contact.body_b     = numbers::invalid_unsigned_int;
         contact.wall       = w;
-        contact.location   = x;
+        contact.location   = markers[i];
         contact.normal     = n;
         contact.tangent[0] = -n[1];
         contact.tangent[1] = n[0];
         contact.gap        = gap;
         contact.friction   = wall.friction;
-        contact.key = std::make_tuple(b, fields.size() + w, NodeIndex(i));
+        contact.key        = std::make_tuple(b, fields.size() + w, cell);
         contacts.push_back(contact);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::find_body_contacts()
+  {
+    const double h = grid.cell_size();
+
+    // Every (node, body, compact node) where a body has mass, grouped by
+    // node: the search costs what the bodies' own nodes cost.
+    std::vector<std::tuple<NodeIndex, unsigned int, unsigned int>> entries;
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      for (unsigned int k = 0; k < fields[b].dofs.n_nodes(); ++k)
+        if (fields[b].mass[k * dim] > 0)
+          entries.emplace_back(fields[b].dofs.global_node(k), b, k);
+    std::sort(entries.begin(), entries.end());
+
+    // The unit outward normal of body b at compact node k, or zero.
+    const auto outward = [&](const unsigned int b, const unsigned int k) {
+      Tensor<1, dim> g;
+      for (unsigned int d = 0; d < dim; ++d)
+        g[d] = fields[b].mass_gradient[k * dim + d];
+      const double norm = g.norm();
+      return norm > 0 ? Tensor<1, dim>(g / norm) : Tensor<1, dim>();
+    };
+
+    for (unsigned int first = 0; first < entries.size();)
+      {
+        unsigned int last = first + 1;
+        while (last < entries.size() &&
+               std::get<0>(entries[last]) == std::get<0>(entries[first]))
+          ++last;
+        const NodeIndex  node = std::get<0>(entries[first]);
+        const Point<dim> x    = grid.node_location(node);
+
+        // Every pair of bodies with mass here: the normal points from b into
+        // a, i.e. along b's outward normal and against a's.
+        for (unsigned int i = first; i < last; ++i)
+          for (unsigned int j = i + 1; j < last; ++j)
+            {
+              const auto [node_a, a, k_a] = entries[i];
+              const auto [node_b, b, k_b] = entries[j];
+              (void)node_a;
+              (void)node_b;
+              Tensor<1, dim> n    = outward(b, k_b) - outward(a, k_a);
+              const double   norm = n.norm();
+              if (norm < 1e-12)
+                continue;
+              n /= norm;
+
+              // Activation by the geometric gap between the outlines.
+              const double t_a = outlines[a].nearest_crossing(x, n);
+              const double t_b = outlines[b].nearest_crossing(x, n);
+              if (!std::isfinite(t_a) || !std::isfinite(t_b))
+                continue;
+              const double gap = t_a - t_b;
+              if (gap > parameters.activation_distance * h)
+                continue;
+
+              ContactPoint<dim> contact;
+              contact.body_a     = a;
+              contact.body_b     = b;
+              contact.wall       = numbers::invalid_unsigned_int;
+              contact.location   = x;
+              contact.normal     = n;
+              contact.tangent[0] = -n[1];
+              contact.tangent[1] = n[0];
+              contact.gap        = gap;
+              contact.friction   = parameters.body_friction;
+              contact.nodes_a.emplace_back(k_a, 1.);
+              contact.nodes_b.emplace_back(k_b, 1.);
+              contact.key = std::make_tuple(a, b, node);
+              contacts.push_back(contact);
+            }
+        first = last;
       }
   }
 

@@ -60,11 +60,7 @@ namespace mpmcd
       {
         const auto       &body    = parameters.bodies[b];
         const std::string section = "Bodies/Body " + std::to_string(b);
-        std::unique_ptr<Shape<dim>> shape;
-        if (body.shape == "disk")
-          shape = std::make_unique<Disk<dim>>(body.center, body.radius);
-        else
-          shape = std::make_unique<Rectangle<dim>>(body.lower, body.upper);
+        const std::unique_ptr<Shape<dim>> shape = body.create_shape();
 
         const Point<dim> lo = shape->bounding_box_lower();
         const Point<dim> hi = shape->bounding_box_upper();
@@ -115,11 +111,7 @@ namespace mpmcd
     for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
       {
         const auto                 &body = parameters.bodies[b];
-        std::unique_ptr<Shape<dim>> shape;
-        if (body.shape == "disk")
-          shape = std::make_unique<Disk<dim>>(body.center, body.radius);
-        else
-          shape = std::make_unique<Rectangle<dim>>(body.lower, body.upper);
+        const std::unique_ptr<Shape<dim>> shape = body.create_shape();
 
         const auto seeds = seed_points(*shape,
                                        grid.lower_corner(),
@@ -143,7 +135,7 @@ namespace mpmcd
             positions.push_back(seed.location);
             properties.push_back(prop);
           }
-        outlines[b].reinit(shape->outline(h / 4));
+        outlines[b].reinit(shape->outline(parameters.outline_spacing * h));
       }
 
     // Every rank seeds every body the same way and inserts the points that
@@ -328,6 +320,16 @@ namespace mpmcd
 
 
   template <int dim>
+  const Outline<dim> &
+  Simulator<dim>::get_outline(const unsigned int b) const
+  {
+    AssertIndexRange(b, outlines.size());
+    return outlines[b];
+  }
+
+
+
+  template <int dim>
   const std::vector<ContactPoint<dim>> &
   Simulator<dim>::get_contacts() const
   {
@@ -341,6 +343,15 @@ namespace mpmcd
   Simulator<dim>::get_contact_forces() const
   {
     return contact_forces;
+  }
+
+
+
+  template <int dim>
+  const Vector<double> &
+  Simulator<dim>::get_contact_impulses() const
+  {
+    return contact_impulses;
   }
 
 

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -19,9 +20,11 @@ namespace mpmcd
     const unsigned int nw       = parameters.walls.size();
     const bool         per_body = nb <= 8;
 
-    // Sums over the points: energies, and per body mass, m x, m v.
-    // Minima: the points' distance to each wall.
-    std::vector<double> sums(2 + nb * (1 + 2 * dim), 0.);
+    // Sums over the points: energies, and per body mass, m x, m v, and the
+    // moments m x^2, m y^2 and m (x v_y - y v_x) about the origin for the
+    // angular velocity. Minima: the points' distance to each wall.
+    const unsigned int  per = 1 + 2 * dim + 3;
+    std::vector<double> sums(2 + nb * per, 0.);
     std::vector<double> minima(nw, std::numeric_limits<double>::max());
     for (const auto &particle : particle_handler)
       {
@@ -45,13 +48,17 @@ namespace mpmcd
         sums[1] +=
           props[P::volume] *
           parameters.bodies[b].material->strain_energy_density(stress, F);
-        double *body = &sums[2 + b * (1 + 2 * dim)];
+        double          *body = &sums[2 + b * per];
+        const Point<dim> x    = particle.get_location();
         body[0] += m;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            body[1 + d] += m * particle.get_location()[d];
+            body[1 + d] += m * x[d];
             body[1 + dim + d] += m * v[d];
           }
+        body[1 + 2 * dim] += m * x[0] * x[0];
+        body[2 + 2 * dim] += m * x[1] * x[1];
+        body[3 + 2 * dim] += m * (x[0] * v[1] - x[1] * v[0]);
         for (unsigned int w = 0; w < nw; ++w)
           {
             const auto      &wall  = parameters.walls[w];
@@ -68,22 +75,28 @@ namespace mpmcd
                         mpi_communicator,
                         ArrayView<double>(minima.data(), minima.size()));
 
-    unsigned int n_dofs = 0, n_active = 0;
+    unsigned int n_dofs = 0;
     for (const auto &field : fields)
       n_dofs += field.dofs.n_dofs();
+    std::array<unsigned int, 3> n_status = {{0, 0, 0}};
+    const bool have_forces = contact_forces.size() == 2 * contacts.size() &&
+                             contact_problem.n_contacts() == contacts.size();
     for (unsigned int c = 0; c < contacts.size(); ++c)
-      if (contact_forces.size() == 2 * contacts.size() &&
-          contact_forces[2 * c] > 0)
-        ++n_active;
+      ++n_status[have_forces ? static_cast<unsigned int>(contact_status(
+                                 contact_problem, contact_forces, c)) :
+                               0];
 
     statistics.add_value("step", step);
     statistics.add_value("time", time);
     statistics.add_value("dt", dt);
     statistics.add_value("newton_iterations", step > 0 ? newton_iterations : 0);
-    statistics.add_value("contact_sweeps", step > 0 ? contact_sweeps : 0);
+    statistics.add_value("nlgs_sweeps", step > 0 ? contact_sweeps : 0);
     statistics.add_value("dofs", n_dofs);
     statistics.add_value("contact_candidates", contacts.size());
-    statistics.add_value("contact_nodes", n_active);
+    statistics.add_value("contact_nodes", n_status[1] + n_status[2]);
+    statistics.add_value("contacts_open", n_status[0]);
+    statistics.add_value("contacts_sticking", n_status[1]);
+    statistics.add_value("contacts_sliding", n_status[2]);
     statistics.add_value("kinetic_energy", sums[0]);
     statistics.add_value("strain_energy", sums[1]);
 
@@ -94,8 +107,16 @@ namespace mpmcd
         for (unsigned int c = 0; c < contacts.size(); ++c)
           if (contacts[c].wall == w &&
               contact_forces.size() == 2 * contacts.size())
-            force -= contact_forces[2 * c] * contacts[c].normal +
-                     contact_forces[2 * c + 1] * contacts[c].tangent;
+          {
+            // The step's force and the mean force of its start impulse.
+            double fn = contact_forces[2 * c], ft = contact_forces[2 * c + 1];
+            if (contact_impulses.size() == contact_forces.size())
+              {
+                fn += contact_impulses[2 * c] / dt;
+                ft += contact_impulses[2 * c + 1] / dt;
+              }
+            force -= fn * contacts[c].normal + ft * contacts[c].tangent;
+          }
         const std::string prefix = "wall_" + wall.name + "_";
         statistics.add_value(prefix + "fx", force[0]);
         statistics.add_value(prefix + "fy", force[1]);
@@ -107,13 +128,22 @@ namespace mpmcd
     if (per_body)
       for (unsigned int b = 0; b < nb; ++b)
         {
-          const double     *body   = &sums[2 + b * (1 + 2 * dim)];
+          const double     *body   = &sums[2 + b * per];
           const std::string prefix = "body_" + std::to_string(b) + "_";
-          statistics.add_value(prefix + "mass", body[0]);
-          statistics.add_value(prefix + "cx", body[1] / body[0]);
-          statistics.add_value(prefix + "cy", body[2] / body[0]);
-          statistics.add_value(prefix + "vx", body[1 + dim] / body[0]);
-          statistics.add_value(prefix + "vy", body[2 + dim] / body[0]);
+          const double      m      = body[0];
+          const double      cx = body[1] / m, cy = body[2] / m;
+          const double      vx = body[1 + dim] / m, vy = body[2 + dim] / m;
+          // About the centre of mass: L = L_0 - m c x v_c, I = I_0 - m |c|^2.
+          const double inertia =
+            body[1 + 2 * dim] + body[2 + 2 * dim] - m * (cx * cx + cy * cy);
+          const double momentum = body[3 + 2 * dim] - m * (cx * vy - cy * vx);
+          statistics.add_value(prefix + "mass", m);
+          statistics.add_value(prefix + "cx", cx);
+          statistics.add_value(prefix + "cy", cy);
+          statistics.add_value(prefix + "vx", vx);
+          statistics.add_value(prefix + "vy", vy);
+          statistics.add_value(prefix + "omega",
+                               inertia > 0 ? momentum / inertia : 0.);
         }
 
     for (const double value : sums)
@@ -204,6 +234,51 @@ namespace mpmcd
     grid_records.emplace_back(
       time, nodes.write(dir, "grid", output_index, mpi_communicator));
 
+    // The contact points of the step (the same on every rank; rank 0
+    // writes them): forces, gap and status (0 open, 1 sticking, 2 sliding).
+    PointOutput<dim> contact_points;
+    contact_points.reinit({{"body_a", 1},
+                           {"body_b", 1},
+                           {"wall", 1},
+                           {"normal", dim},
+                           {"force", dim},
+                           {"normal_force", 1},
+                           {"tangential_force", 1},
+                           {"gap", 1},
+                           {"status", 1}});
+    const bool have_forces = contact_forces.size() == 2 * contacts.size() &&
+                             contact_problem.n_contacts() == contacts.size();
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      for (unsigned int c = 0; c < contacts.size(); ++c)
+        {
+          const ContactPoint<dim> &contact = contacts[c];
+          const double fn = have_forces ? contact_forces[2 * c] : 0.;
+          const double ft = have_forces ? contact_forces[2 * c + 1] : 0.;
+          const auto   id = [](const unsigned int i) {
+            return i == numbers::invalid_unsigned_int ? -1. : double(i);
+          };
+          std::vector<double> data = {id(contact.body_a),
+                                      id(contact.body_b),
+                                      id(contact.wall)};
+          for (unsigned int d = 0; d < dim; ++d)
+            data.push_back(contact.normal[d]);
+          const Tensor<1, dim> f = fn * contact.normal + ft * contact.tangent;
+          for (unsigned int d = 0; d < dim; ++d)
+            data.push_back(f[d]);
+          data.push_back(fn);
+          data.push_back(ft);
+          data.push_back(contact.gap);
+          data.push_back(have_forces ? static_cast<double>(contact_status(
+                                         contact_problem, contact_forces, c)) :
+                                       0.);
+          contact_points.add_point(contact.location, data);
+        }
+    contact_records.emplace_back(time,
+                                 contact_points.write(dir,
+                                                      "contacts",
+                                                      output_index,
+                                                      mpi_communicator));
+
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         std::vector<std::vector<Point<dim>>> lines;
@@ -216,6 +291,7 @@ namespace mpmcd
         write_pvd(dir + "/particles.pvd", particle_records);
         write_pvd(dir + "/grid.pvd", grid_records);
         write_pvd(dir + "/outlines.pvd", outline_records);
+        write_pvd(dir + "/contacts.pvd", contact_records);
       }
     ++output_index;
   }

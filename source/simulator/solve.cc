@@ -44,7 +44,6 @@ namespace mpmcd
 
     monitor.reset(parameters.displacement_tolerance,
                   parameters.energy_tolerance);
-    contact_sweeps = 0;
     std::vector<Vector<double>> free_increment(nb), increment(nb);
     bool                        converged = false;
     for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)

@@ -92,9 +92,11 @@ namespace mpmcd
         field.velocity.reinit(n_dofs);
         field.acceleration.reinit(n_dofs);
         field.external_force.reinit(n_dofs);
+        field.mass_gradient.reinit(n_dofs);
         field.displacement.reinit(n_dofs);
         field.residual.reinit(n_dofs);
         field.contact_force.reinit(n_dofs);
+        field.impulse_velocity.reinit(n_dofs);
         field.factorised = false;
       }
   }
@@ -135,10 +137,12 @@ namespace mpmcd
     using P              = PointProperty<dim>;
     const unsigned int n = fields.size();
 
-    // One buffer for all bodies: mass, momentum, m a, each per dof.
+    // One buffer for all bodies: mass, momentum, m a and the mass gradient
+    // sum_p m_p grad N_i(x_p) (entry k dim + d: component d at node k), each
+    // per dof.
     std::vector<unsigned int> offset(n + 1, 0);
     for (unsigned int b = 0; b < n; ++b)
-      offset[b + 1] = offset[b] + 3 * fields[b].dofs.n_dofs();
+      offset[b + 1] = offset[b] + 4 * fields[b].dofs.n_dofs();
     std::vector<double> buffer(offset[n], 0.);
 
     for (const auto &particle : particle_handler)
@@ -157,6 +161,7 @@ namespace mpmcd
                 base[i] += w;
                 base[nd + i] += w * props[P::velocity + d];
                 base[2 * nd + i] += w * props[P::acceleration + d];
+                base[3 * nd + i] += m * c.gradients[v][d];
               }
           }
       }
@@ -177,8 +182,43 @@ namespace mpmcd
                 field.acceleration[i] = base[2 * nd + i] / m;
               }
             field.external_force[i] = m * parameters.gravity[i % dim];
+            field.mass_gradient[i]  = base[3 * nd + i];
           }
       }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::interpolation_weights(
+    const unsigned int                            b,
+    const Point<dim>                             &x,
+    std::vector<std::pair<unsigned int, double>> &weights) const
+  {
+    weights.clear();
+    const BodyField<dim> &field = fields[b];
+    const auto            cell  = grid.cell_coordinates(x);
+    std::array<double, BackgroundGrid<dim>::nodes_per_cell>         N;
+    std::array<Tensor<1, dim>, BackgroundGrid<dim>::nodes_per_cell> grad;
+    grid.shape_functions(cell, x, N, grad);
+    double sum = 0;
+    for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell; ++v)
+      {
+        const unsigned int k = field.dofs.node(grid.node_index(cell, v));
+        if (k == numbers::invalid_unsigned_int || N[v] <= 0 ||
+            field.mass[k * dim] <= 0)
+          continue;
+        weights.emplace_back(k, N[v]);
+        sum += N[v];
+      }
+    if (sum <= 1e-12)
+      {
+        weights.clear();
+        return;
+      }
+    for (auto &w : weights)
+      w.second /= sum;
   }
 
 
@@ -215,7 +255,7 @@ namespace mpmcd
         const Vector<double>  &an    = new_acceleration[c.body];
         auto                   props = particle.get_properties();
 
-        Tensor<1, dim> a, dv, u;
+        Tensor<1, dim> a, dv, u, impulse;
         Tensor<2, dim> grad_u;
         for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
@@ -225,6 +265,7 @@ namespace mpmcd
                 const unsigned int i = k * dim + d;
                 a[d] += c.values[v] * an[i];
                 dv[d] += c.values[v] * (field.acceleration[i] + an[i]);
+                impulse[d] += c.values[v] * field.impulse_velocity[i];
                 u[d] += c.values[v] * field.displacement[i];
                 for (unsigned int e = 0; e < dim; ++e)
                   grad_u[d][e] += field.displacement[i] * c.gradients[v][e];
@@ -259,7 +300,7 @@ namespace mpmcd
         for (unsigned int d = 0; d < dim; ++d)
           {
             props[P::acceleration + d] = a[d];
-            props[P::velocity + d] += dt / 2 * dv[d];
+            props[P::velocity + d] += impulse[d] + dt / 2 * dv[d];
             for (unsigned int e = 0; e < dim; ++e)
               props[P::deformation_gradient + d * dim + e] = F[d][e];
           }
@@ -284,30 +325,17 @@ namespace mpmcd
     for (unsigned int b = 0; b < outlines.size(); ++b)
       {
         const BodyField<dim> &field = fields[b];
+        std::vector<std::pair<unsigned int, double>> weights;
         for (auto &marker : outlines[b].markers())
           {
-            const auto cell = grid.cell_coordinates(marker);
-            std::array<double, BackgroundGrid<dim>::nodes_per_cell> N;
-            std::array<Tensor<1, dim>, BackgroundGrid<dim>::nodes_per_cell>
-              grad;
-            grid.shape_functions(cell, marker, N, grad);
+            interpolation_weights(b, marker, weights);
             Tensor<1, dim> u;
-            double         weight = 0;
-            for (unsigned int v = 0; v < BackgroundGrid<dim>::nodes_per_cell;
-                 ++v)
-              {
-                const unsigned int k =
-                  field.dofs.node(grid.node_index(cell, v));
-                if (k == numbers::invalid_unsigned_int)
-                  continue;
-                weight += N[v];
-                for (unsigned int d = 0; d < dim; ++d)
-                  u[d] += N[v] * field.displacement[k * dim + d];
-              }
-            if (weight > 1e-12)
-              marker += u / weight;
+            for (const auto &[k, w] : weights)
+              for (unsigned int d = 0; d < dim; ++d)
+                u[d] += w * field.displacement[k * dim + d];
+            marker += u;
           }
-        outlines[b].refine(h / 2);
+        outlines[b].refine(2 * parameters.outline_spacing * h);
       }
 
     // Keep the end-of-step nodal velocity for the output.

@@ -1,8 +1,9 @@
 // The Hertz scene (prm/hertz.prm, coarse and short) on two ranks gives the
 // same statistics as on one: rank 0 first runs it alone (MPI_COMM_SELF),
 // then both ranks run it together; every column of every row must agree to
-// a relative 1e-6, with the same Newton iteration counts, and both ranks
-// must own material points.
+// a relative 1e-6 (the disk's spin, round-off here, to an absolute 1e-6
+// rad/s), with the same Newton iteration counts, and both ranks must own
+// material points.
 
 #include "../tests.h"
 
@@ -57,8 +58,9 @@ main(int argc, char *argv[])
       mpmcd_tests::check("same number of steps",
                          serial.n_rows() == parallel.n_rows() &&
                            serial.n_rows() == 101);
-      double max_difference = 0;
-      bool   same_newton    = true;
+      double      max_difference = 0;
+      bool        same_newton    = true;
+      std::string worst;
       for (unsigned int r = 0; r < std::min(serial.n_rows(), parallel.n_rows());
            ++r)
         {
@@ -66,13 +68,24 @@ main(int argc, char *argv[])
             {
               const double a = serial.get(name, r), b = parallel.get(name, r);
               const double scale = std::max(std::abs(a), 1e-30);
-              if (std::abs(a) > 1e-14 || std::abs(b) > 1e-14)
-                max_difference =
-                  std::max(max_difference, std::abs(a - b) / scale);
+              // The spin of the symmetric disk is round-off, compared with
+              // an absolute 1e-6 rad/s.
+              const double floor =
+                name.find("_omega") != std::string::npos ? 1e-6 : 1e-14;
+              if ((std::abs(a) > floor || std::abs(b) > floor) &&
+                  std::abs(a - b) / scale > max_difference)
+                {
+                  max_difference = std::abs(a - b) / scale;
+                  worst          = name + " in row " + std::to_string(r) +
+                          ": " + std::to_string(a) + " and " +
+                          std::to_string(b);
+                }
             }
           same_newton = same_newton && serial.get("newton_iterations", r) ==
                                          parallel.get("newton_iterations", r);
         }
+      std::cerr << "largest relative difference " << max_difference << " ("
+                << worst << ")" << std::endl;
       mpmcd_tests::check("statistics agree to 1e-6", max_difference < 1e-6);
       mpmcd_tests::check("same Newton iterations", same_newton);
     }

@@ -4,13 +4,15 @@
 //    same in every component, positive at every node, and the body's mass
 //    never changes;
 //  * the end-of-step nodal momentum is the points' momentum after the step;
-//  * the points' momentum changes by dt/2 (F^n + F^{n+1}), F the total
+//  * the points' momentum changes by J + dt/2 (F^n + F^{n+1}), J the
+//    impulse of the inelastic impacts at the step's start and F the total
 //    force on the body (gravity, the wall's contact forces), to round-off,
-//    and the centre of mass moves by dt/2 (v^n + v^{n+1}) (trapezoidal rule)
-//    -- for a body falling freely and for one hitting a frictional wall,
-//    with linear and with uGIMP shape functions;
-//  * the wall force of the statistics is the sum of the contact forces, and
-//    each contact force lies in the Coulomb cone.
+//    and the centre of mass moves by dt/2 (v^n + J/M + v^{n+1})
+//    (trapezoidal rule) -- for a body falling freely and for one hitting a
+//    frictional wall, with linear and with uGIMP shape functions;
+//  * the wall force of the statistics is the sum of the contact forces and
+//    impulses / dt, and each contact force and impulse lies in the Coulomb
+//    cone.
 
 #include <mpmcd/body/point_properties.h>
 #include <mpmcd/simulator.h>
@@ -191,33 +193,47 @@ namespace
     bool       all_found = true;
     const mpmcd::Statistics &stats = sim.get_statistics();
 
+    // The step's force on the body at the start (the points start with the
+    // acceleration of the initial forces).
+    Tensor<1, dim> f_old;
     for (unsigned int n = 0; n < n_steps; ++n)
       {
         const auto positions = all_positions(sim);
         sim.run_steps(1);
         const PointSums    after = point_sums(sim);
         const unsigned int row   = stats.n_rows() - 1;
+        if (n == 0)
+          f_old = body_force(stats, row - 1, walls, gravity, M);
 
-        // Momentum balance (trapezoidal); the points start with the
-        // acceleration of the initial forces.
+        // The impulse of the inelastic impacts at the start of the step, on
+        // the body; the statistics' wall force holds it as impulse / dt.
+        const auto    &contacts = sim.get_contacts();
+        const auto    &forces   = sim.get_contact_forces();
+        const auto    &impulses = sim.get_contact_impulses();
+        Tensor<1, dim> impulse;
+        for (unsigned int c = 0; c < contacts.size(); ++c)
+          impulse += impulses[2 * c] * contacts[c].normal +
+                     impulses[2 * c + 1] * contacts[c].tangent;
+
+        // Momentum balance: the impulse, then the trapezoidal rule.
+        const Tensor<1, dim> f_new =
+          body_force(stats, row, walls, gravity, M) - impulse / dt;
         {
-          const Tensor<1, dim> f_old =
-            body_force(stats, row - 1, walls, gravity, M);
-          const Tensor<1, dim> f_new =
-            body_force(stats, row, walls, gravity, M);
-          const Tensor<1, dim> expected = dt / 2 * (f_old + f_new);
+          const Tensor<1, dim> expected = impulse + dt / 2 * (f_old + f_new);
           worst_momentum =
             std::max(worst_momentum,
                      (after.momentum - before.momentum - expected).norm() /
                        scale);
         }
+        f_old = f_new;
 
-        // Centre of mass: trapezoidal in the centre-of-mass velocity.
+        // Centre of mass: trapezoidal in the centre-of-mass velocity, the
+        // start velocity after the impulse.
         bool                 found;
         const Tensor<1, dim> dx = mass_displacement(sim, positions, found) / M;
         all_found               = all_found && found;
         const Tensor<1, dim> expected_dx =
-          dt / 2 * (before.momentum + after.momentum) / M;
+          dt / 2 * (before.momentum + impulse + after.momentum) / M;
         worst_centre = std::max(worst_centre,
                                 (dx - expected_dx).norm() / expected_dx.norm());
 
@@ -237,21 +253,21 @@ namespace
         count_ok = count_ok && equal && positive &&
                    sim.get_particle_handler().n_global_particles() == n_points;
 
-        // The statistics' wall force is the sum of the contact forces, which
-        // lie in the Coulomb cone.
-        const auto    &contacts = sim.get_contacts();
-        const auto    &forces   = sim.get_contact_forces();
+        // The statistics' wall force is the sum of the contact forces and
+        // impulses / dt, each in the Coulomb cone.
         Tensor<1, dim> sum;
         for (unsigned int c = 0; c < contacts.size(); ++c)
-          {
-            sum -= forces[2 * c] * contacts[c].normal +
-                   forces[2 * c + 1] * contacts[c].tangent;
-            worst_cone =
-              std::max(worst_cone,
-                       std::abs(forces[2 * c + 1]) - friction * forces[2 * c] -
-                         1e-12 * std::abs(forces[2 * c]));
-            worst_cone = std::max(worst_cone, -forces[2 * c]);
-          }
+          for (const auto *f : {&forces, &impulses})
+            {
+              const double scale_f = f == &impulses ? 1 / dt : 1.;
+              sum -= scale_f * ((*f)[2 * c] * contacts[c].normal +
+                                (*f)[2 * c + 1] * contacts[c].tangent);
+              worst_cone = std::max(worst_cone,
+                                    scale_f * (std::abs((*f)[2 * c + 1]) -
+                                               friction * (*f)[2 * c] -
+                                               1e-12 * std::abs((*f)[2 * c])));
+              worst_cone = std::max(worst_cone, -scale_f * (*f)[2 * c]);
+            }
         Tensor<1, dim> recorded;
         for (const auto &w : walls)
           {
@@ -276,10 +292,10 @@ namespace
     mpmcd_tests::check(
       "end-of-step nodal momentum = points' momentum (1e-12 |P|)",
       worst_nodal < 1e-12);
-    mpmcd_tests::check("dP = dt/2 (F^n + F^{n+1}) (1e-12 |P|)",
+    mpmcd_tests::check("dP = J + dt/2 (F^n + F^{n+1}) (1e-12 |P|)",
                        worst_momentum < 1e-12);
     // The positions are stored to eps |x|, i.e. 3e-12 of a step's motion.
-    mpmcd_tests::check("d(centre) = dt/2 (v^n + v^{n+1}) (1e-9 relative)",
+    mpmcd_tests::check("d(centre) = dt/2 (v^n + J/M + v^{n+1}) (1e-9 relative)",
                        all_found && worst_centre < 1e-9);
     if (!walls.empty())
       {

@@ -127,6 +127,49 @@ namespace mpmcd
 
 
   /**
+   * A shape turned by an angle about the origin (2D).
+   */
+  template <int dim>
+  class RotatedShape : public Shape<dim>
+  {
+  public:
+    /**
+     * Turn @p shape by @p angle (radians, counter-clockwise) about the
+     * origin.
+     */
+    RotatedShape(std::unique_ptr<Shape<dim>> shape, const double angle);
+
+    bool
+    contains(const Point<dim> &p) const override;
+
+    Point<dim>
+    bounding_box_lower() const override;
+
+    Point<dim>
+    bounding_box_upper() const override;
+
+    double
+    measure() const override;
+
+    std::vector<Point<dim>>
+    outline(const double spacing) const override;
+
+  private:
+    /**
+     * @p p turned by @p angle.
+     */
+    Point<dim>
+    rotate(const Point<dim> &p, const double angle) const;
+
+    const std::unique_ptr<Shape<dim>> shape;
+    const double                      angle;
+    Point<dim>                        lower;
+    Point<dim>                        upper;
+  };
+
+
+
+  /**
    * One material point as seeded: where it is and the part of the shape it
    * stands for.
    */

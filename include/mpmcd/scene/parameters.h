@@ -16,6 +16,9 @@ namespace mpmcd
 {
   using namespace dealii;
 
+  template <int dim>
+  class Shape;
+
   /**
    * A rigid wall: a plane through @p point with unit @p normal pointing to
    * the side where the bodies are, moving with a prescribed velocity.
@@ -64,6 +67,18 @@ namespace mpmcd
     std::string material_name;
     /** The constitutive law, parsed. */
     std::shared_ptr<const Material<dim>> material;
+    /**
+     * Angle by which the rectangle given by its corners is turned about the
+     * origin (the incline of 'Physics/Incline angle'); a disk's centre is
+     * turned when parsed.
+     */
+    double rotation = 0;
+
+    /**
+     * The body's initial shape.
+     */
+    std::unique_ptr<Shape<dim>>
+    create_shape() const;
   };
 
 
@@ -125,9 +140,21 @@ namespace mpmcd
     std::string gap_rule;
     /** Gaps below this many cell sizes make a candidate contact. */
     double activation_distance;
+    /** Wall contact points per cell along a wall ("grid lines"). */
+    unsigned int wall_points_per_cell;
+    /** Initial spacing of the outline markers, in cell sizes. */
+    double outline_spacing;
+    /** "grid lines" or "outline": where wall contacts sit. */
+    std::string wall_contacts;
+    /** Coulomb coefficient between two bodies. */
+    double body_friction;
 
-    /** Gravitational acceleration. */
+    /** Gravitational acceleration (on the grid, after the incline). */
     Tensor<1, dim> gravity;
+    /** Incline angle in radians; the geometry was given in its frame. */
+    double incline_angle;
+    /** "rotate geometry" or "rotate gravity". */
+    std::string incline_method;
 
     /** The bodies. */
     std::vector<BodyParameters<dim>> bodies;
