@@ -67,8 +67,9 @@ namespace mpmcd
     // A multiple of four, so that the extreme points in x and y are
     // markers: a disk placed on an axis-parallel wall touches it exactly.
     const unsigned int n =
-      4 * std::max<unsigned int>(
-            4, std::ceil(2 * numbers::PI * radius / spacing / 4));
+      4 *
+      std::max<unsigned int>(4,
+                             std::ceil(2 * numbers::PI * radius / spacing / 4));
     std::vector<Point<dim>> points(n);
     for (unsigned int i = 0; i < n; ++i)
       {
@@ -165,8 +166,8 @@ namespace mpmcd
     AssertThrow(dim == 2, ExcNotImplemented());
     // The bounding box of the turned outline, widened by the outline's
     // chord error.
-    const Point<dim> bl = this->shape->bounding_box_lower();
-    const Point<dim> bu = this->shape->bounding_box_upper();
+    const Point<dim> bl      = this->shape->bounding_box_lower();
+    const Point<dim> bu      = this->shape->bounding_box_upper();
     const double     spacing = 1e-3 * bl.distance(bu);
     for (unsigned int d = 0; d < dim; ++d)
       {

@@ -237,6 +237,15 @@ namespace mpmcd
                         "Gravitational acceleration [m/s^2], in the lab "
                         "frame.");
       prm.declare_entry(
+        "Gravity ramp time",
+        "0",
+        Patterns::Double(0),
+        "Time [s] over which gravity rises smoothly from zero to its value, "
+        "g (1 - cos(pi t / T)) / 2, so that bodies released in contact are "
+        "loaded without a shock (an undamped elastic body loaded at once "
+        "vibrates, its contact forces dropping to zero each period). 0: "
+        "gravity acts in full from the start.");
+      prm.declare_entry(
         "Incline angle",
         "0",
         Patterns::Double(-90, 90),
@@ -388,6 +397,17 @@ namespace mpmcd
 
 
   template <int dim>
+  Tensor<1, dim>
+  Parameters<dim>::gravity_at(const double t) const
+  {
+    if (t >= gravity_ramp_time)
+      return gravity;
+    return 0.5 * (1 - std::cos(numbers::PI * t / gravity_ramp_time)) * gravity;
+  }
+
+
+
+  template <int dim>
   void
   Parameters<dim>::parse_parameters(ParameterHandler &prm)
   {
@@ -426,22 +446,23 @@ namespace mpmcd
     prm.leave_subsection();
 
     prm.enter_subsection("Contact");
-    contact_tolerance   = prm.get_double("Tolerance");
-    max_contact_sweeps  = prm.get_integer("Max sweeps");
-    gap_rule            = prm.get("Gap rule");
-    activation_distance = prm.get_double("Activation distance");
-    body_friction       = prm.get_double("Friction coefficient");
-    wall_contacts       = prm.get("Wall contacts");
-    outline_spacing     = prm.get_double("Outline spacing");
+    contact_tolerance    = prm.get_double("Tolerance");
+    max_contact_sweeps   = prm.get_integer("Max sweeps");
+    gap_rule             = prm.get("Gap rule");
+    activation_distance  = prm.get_double("Activation distance");
+    body_friction        = prm.get_double("Friction coefficient");
+    wall_contacts        = prm.get("Wall contacts");
+    outline_spacing      = prm.get_double("Outline spacing");
     wall_points_per_cell = prm.get_integer("Wall points per cell");
     prm.leave_subsection();
     require(outline_spacing > 0,
             "Parameter 'Contact/Outline spacing' must be positive.");
 
     prm.enter_subsection("Physics");
-    gravity        = get_vector<dim>(prm, "Gravity");
-    incline_angle  = prm.get_double("Incline angle") * numbers::PI / 180;
-    incline_method = prm.get("Incline method");
+    gravity           = get_vector<dim>(prm, "Gravity");
+    gravity_ramp_time = prm.get_double("Gravity ramp time");
+    incline_angle     = prm.get_double("Incline angle") * numbers::PI / 180;
+    incline_method    = prm.get("Incline method");
     prm.leave_subsection();
 
     prm.enter_subsection("Bodies");

@@ -78,7 +78,7 @@ namespace mpmcd
       {
         impact.lower_bound[c] = -2 * std::max(contacts[c].gap, 0.) / dt;
         impact.friction[c]    = contacts[c].friction;
-        any = any || v_start[2 * c] < impact.lower_bound[c];
+        any                   = any || v_start[2 * c] < impact.lower_bound[c];
       }
     if (!any)
       return;
@@ -308,15 +308,16 @@ namespace mpmcd
     // of a cell many times over). The gap is the marker's distance to the
     // plane; the body's velocity is interpolated at the marker, as the
     // marker itself moves.
-    const auto                             &markers = outlines[b].markers();
+    const auto &markers = outlines[b].markers();
     std::map<NodeIndex, std::pair<double, unsigned int>> closest;
     for (unsigned int i = 0; i < markers.size(); ++i)
       {
         const double gap = (markers[i] - plane) * n;
         if (gap > parameters.activation_distance * h)
           continue;
-        const NodeIndex cell = grid.cell_index(grid.cell_coordinates(markers[i]));
-        const auto      it   = closest.find(cell);
+        const NodeIndex cell =
+          grid.cell_index(grid.cell_coordinates(markers[i]));
+        const auto it = closest.find(cell);
         if (it == closest.end() || gap < it->second.first)
           closest[cell] = {gap, i};
       }

@@ -110,7 +110,7 @@ namespace mpmcd
     outlines.resize(parameters.bodies.size());
     for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
       {
-        const auto                 &body = parameters.bodies[b];
+        const auto                       &body  = parameters.bodies[b];
         const std::unique_ptr<Shape<dim>> shape = body.create_shape();
 
         const auto seeds = seed_points(*shape,
@@ -129,7 +129,7 @@ namespace mpmcd
                 prop[P::velocity + d] = body.velocity[d];
                 // The initial acceleration of the stress-free state, so that
                 // the trapezoidal rule starts consistently.
-                prop[P::acceleration + d] = parameters.gravity[d];
+                prop[P::acceleration + d] = parameters.gravity_at(0)[d];
                 prop[P::deformation_gradient + d * dim + d] = 1;
               }
             positions.push_back(seed.location);

@@ -107,16 +107,16 @@ namespace mpmcd
         for (unsigned int c = 0; c < contacts.size(); ++c)
           if (contacts[c].wall == w &&
               contact_forces.size() == 2 * contacts.size())
-          {
-            // The step's force and the mean force of its start impulse.
-            double fn = contact_forces[2 * c], ft = contact_forces[2 * c + 1];
-            if (contact_impulses.size() == contact_forces.size())
-              {
-                fn += contact_impulses[2 * c] / dt;
-                ft += contact_impulses[2 * c + 1] / dt;
-              }
-            force -= fn * contacts[c].normal + ft * contacts[c].tangent;
-          }
+            {
+              // The step's force and the mean force of its start impulse.
+              double fn = contact_forces[2 * c], ft = contact_forces[2 * c + 1];
+              if (contact_impulses.size() == contact_forces.size())
+                {
+                  fn += contact_impulses[2 * c] / dt;
+                  ft += contact_impulses[2 * c + 1] / dt;
+                }
+              force -= fn * contacts[c].normal + ft * contacts[c].tangent;
+            }
         const std::string prefix = "wall_" + wall.name + "_";
         statistics.add_value(prefix + "fx", force[0]);
         statistics.add_value(prefix + "fy", force[1]);
@@ -273,11 +273,9 @@ namespace mpmcd
                                        0.);
           contact_points.add_point(contact.location, data);
         }
-    contact_records.emplace_back(time,
-                                 contact_points.write(dir,
-                                                      "contacts",
-                                                      output_index,
-                                                      mpi_communicator));
+    contact_records.emplace_back(
+      time,
+      contact_points.write(dir, "contacts", output_index, mpi_communicator));
 
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {

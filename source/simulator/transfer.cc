@@ -167,6 +167,8 @@ namespace mpmcd
       }
     sum_in_place(buffer, mpi_communicator);
 
+    // The body force at the end of the step, where the residual is taken.
+    const Tensor<1, dim> gravity = parameters.gravity_at(time + dt);
     for (unsigned int b = 0; b < n; ++b)
       {
         BodyField<dim>    &field = fields[b];
@@ -181,7 +183,7 @@ namespace mpmcd
                 field.velocity[i]     = base[nd + i] / m;
                 field.acceleration[i] = base[2 * nd + i] / m;
               }
-            field.external_force[i] = m * parameters.gravity[i % dim];
+            field.external_force[i] = m * gravity[i % dim];
             field.mass_gradient[i]  = base[3 * nd + i];
           }
       }
@@ -324,7 +326,7 @@ namespace mpmcd
     const double h = grid.cell_size();
     for (unsigned int b = 0; b < outlines.size(); ++b)
       {
-        const BodyField<dim> &field = fields[b];
+        const BodyField<dim>                        &field = fields[b];
         std::vector<std::pair<unsigned int, double>> weights;
         for (auto &marker : outlines[b].markers())
           {

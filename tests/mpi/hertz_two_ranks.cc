@@ -76,9 +76,8 @@ main(int argc, char *argv[])
                   std::abs(a - b) / scale > max_difference)
                 {
                   max_difference = std::abs(a - b) / scale;
-                  worst          = name + " in row " + std::to_string(r) +
-                          ": " + std::to_string(a) + " and " +
-                          std::to_string(b);
+                  worst = name + " in row " + std::to_string(r) + ": " +
+                          std::to_string(a) + " and " + std::to_string(b);
                 }
             }
           same_newton = same_newton && serial.get("newton_iterations", r) ==

@@ -151,6 +151,16 @@ namespace mpmcd
 
     /** Gravitational acceleration (on the grid, after the incline). */
     Tensor<1, dim> gravity;
+    /** Time over which gravity rises smoothly from zero (0: at once). */
+    double gravity_ramp_time;
+
+    /**
+     * Gravity at time @p t: the full value after the ramp, before it
+     * g (1 - cos(pi t / T)) / 2.
+     */
+    Tensor<1, dim>
+    gravity_at(const double t) const;
+
     /** Incline angle in radians; the geometry was given in its frame. */
     double incline_angle;
     /** "rotate geometry" or "rotate gravity". */
