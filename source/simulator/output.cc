@@ -210,9 +210,33 @@ namespace mpmcd
 
     // The nodes of each body's own mesh; each rank writes the nodes whose
     // dofs it owns.
+    // Per node, the status of the contacts that act on it: -1 none, 0 open,
+    // 1 sticking, 2 sliding (the highest of several).
+    const bool have_status = contact_forces.size() == 2 * contacts.size() &&
+                             contact_problem.n_contacts() == contacts.size();
+    std::vector<std::vector<double>> node_status(fields.size());
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      node_status[b].assign(fields[b].dofs.n_nodes(), -1.);
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      {
+        const double status =
+          have_status ? static_cast<double>(
+                          contact_status(contact_problem, contact_forces, c)) :
+                        0.;
+        for (const auto &[k, w] : contacts[c].nodes_a)
+          node_status[contacts[c].body_a][k] =
+            std::max(node_status[contacts[c].body_a][k], status);
+        for (const auto &[k, w] : contacts[c].nodes_b)
+          node_status[contacts[c].body_b][k] =
+            std::max(node_status[contacts[c].body_b][k], status);
+      }
+
     PointOutput<dim> nodes;
-    nodes.reinit(
-      {{"body_id", 1}, {"mass", 1}, {"velocity", dim}, {"contact_force", dim}});
+    nodes.reinit({{"body_id", 1},
+                  {"mass", 1},
+                  {"velocity", dim},
+                  {"contact_force", dim},
+                  {"contact_status", 1}});
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
         const BodyField<dim> &field = fields[b];
@@ -227,6 +251,7 @@ namespace mpmcd
               data.push_back(field.contact_force.size() > 0 ?
                                field.contact_force[k * dim + d] :
                                0.);
+            data.push_back(node_status[b][k]);
             nodes.add_point(grid.node_location(field.dofs.global_node(k)),
                             data);
           }
