@@ -13,6 +13,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -169,6 +170,42 @@ namespace mpmcd_tests
           }
       }
     return std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /**
+   * The largest relative difference between the statistics @p a and
+   * @p b over every column of every row (columns ending in "_omega", round-off
+   * in symmetric scenes, count only above an absolute 1e-6 rad/s; others
+   * above 1e-14), naming the column and row in @p worst; whether the Newton
+   * iterations agree in every row in @p same_newton.
+   */
+  inline double
+  compare_statistics(const mpmcd::Statistics &a,
+                     const mpmcd::Statistics &b,
+                     std::string             &worst,
+                     bool                    &same_newton)
+  {
+    double max_difference = 0;
+    same_newton           = true;
+    for (unsigned int r = 0; r < std::min(a.n_rows(), b.n_rows()); ++r)
+      {
+        for (const auto &name : a.column_names())
+          {
+            const double x = a.get(name, r), y = b.get(name, r);
+            const double scale = std::max(std::abs(x), 1e-30);
+            const double floor =
+              name.find("_omega") != std::string::npos ? 1e-6 : 1e-14;
+            if ((std::abs(x) > floor || std::abs(y) > floor) &&
+                std::abs(x - y) / scale > max_difference)
+              {
+                max_difference = std::abs(x - y) / scale;
+                worst          = name + " in row " + std::to_string(r);
+              }
+          }
+        same_newton = same_newton && a.get("newton_iterations", r) ==
+                                       b.get("newton_iterations", r);
+      }
+    return max_difference;
   }
 } // namespace mpmcd_tests
 

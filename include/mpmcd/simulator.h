@@ -63,6 +63,33 @@ namespace mpmcd
     std::vector<std::pair<unsigned int, double>> nodes_b;
     /** A key that identifies the contact across steps (warm start). */
     std::tuple<unsigned int, unsigned int, NodeIndex> key;
+
+    /**
+     * Set everything but the nodes: the bodies (or the wall), where, the
+     * frame from the unit normal @p n (2D: the tangent is n turned by +90
+     * degrees), the gap, the friction coefficient and the key.
+     */
+    void
+    set(const unsigned int                                       a,
+        const unsigned int                                       b,
+        const unsigned int                                       w,
+        const Point<dim>                                        &x,
+        const Tensor<1, dim>                                    &n,
+        const double                                             g,
+        const double                                             mu,
+        const std::tuple<unsigned int, unsigned int, NodeIndex> &k)
+    {
+      body_a     = a;
+      body_b     = b;
+      wall       = w;
+      location   = x;
+      normal     = n;
+      tangent[0] = -n[1];
+      tangent[1] = n[0];
+      gap        = g;
+      friction   = mu;
+      key        = k;
+    }
   };
 
 

@@ -85,14 +85,35 @@ namespace mpmcd
   SymmetricTensor<2, dim>
   LinearElastic<dim>::stress(const MaterialState<dim> &state) const
   {
-    const Tensor<2, dim> &G = state.displacement_gradient;
-    // Hughes-Winget incremental rotation dR = (I - W/2)^{-1} (I + W/2).
-    const Tensor<2, dim> W  = 0.5 * (G - transpose(G));
-    const Tensor<2, dim> I  = unit_symmetric_tensor<dim>();
-    const Tensor<2, dim> dR = invert(I - 0.5 * W) * (I + 0.5 * W);
+    const Tensor<2, dim>   &G = state.displacement_gradient;
+    const Tensor<2, dim>    I = unit_symmetric_tensor<dim>();
+    Tensor<2, dim>          dR;
+    SymmetricTensor<2, dim> strain;
+    if constexpr (dim == 2)
+      {
+        // The polar decomposition I + G = dR U of the step: the stress
+        // turns with dR, the strain increment is U - I. Exact for any
+        // rotation: a body turned along the tangent of its rotation (as the
+        // step moves its points) is stretched by U - I ~ (omega dt)^2 / 2
+        // and resists it, where sym(G) = 0 would let it grow.
+        const Tensor<2, dim> F = I + G;
+        const double phi = std::atan2(F[1][0] - F[0][1], F[0][0] + F[1][1]);
+        dR[0][0]         = std::cos(phi);
+        dR[0][1]         = -std::sin(phi);
+        dR[1][0]         = std::sin(phi);
+        dR[1][1]         = std::cos(phi);
+        strain = symmetrize(transpose(dR) * F) - unit_symmetric_tensor<dim>();
+      }
+    else
+      {
+        // Hughes-Winget: dR = (I - W/2)^{-1} (I + W/2), strain sym(G).
+        const Tensor<2, dim> W = 0.5 * (G - transpose(G));
+        dR                     = invert(I - 0.5 * W) * (I + 0.5 * W);
+        strain                 = symmetrize(G);
+      }
     const Tensor<2, dim> rotated =
       dR * Tensor<2, dim>(state.old_stress) * transpose(dR);
-    return symmetrize(rotated) + elasticity * symmetrize(G);
+    return symmetrize(rotated) + elasticity * strain;
   }
 
 
@@ -160,4 +181,6 @@ MPMCD_REGISTER_MATERIAL(
   LinearElastic,
   "linear elastic",
   "Linear isotropic elasticity at small strain (the paper's law), plane "
-  "stress or plane strain, with an incrementally objective stress update.")
+  "stress or plane strain, with an incrementally objective stress update "
+  "(in 2D, the polar decomposition of each step's deformation: the stress "
+  "turns with its rotation, the strain increment is its stretch minus one).")

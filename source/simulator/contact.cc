@@ -273,18 +273,16 @@ namespace mpmcd
           if (!std::isfinite(gap) || gap > parameters.activation_distance * h)
             continue;
 
-          contact.body_a     = b;
-          contact.body_b     = numbers::invalid_unsigned_int;
-          contact.wall       = w;
-          contact.location   = x;
-          contact.normal     = n;
-          contact.tangent[0] = -n[1];
-          contact.tangent[1] = n[0];
-          contact.gap        = gap;
-          contact.friction   = wall.friction;
-          contact.key        = std::make_tuple(b,
-                                        fields.size() + w,
-                                        NodeIndex((first + l) * per_cell + q));
+          contact.set(b,
+                      numbers::invalid_unsigned_int,
+                      w,
+                      x,
+                      n,
+                      gap,
+                      wall.friction,
+                      std::make_tuple(b,
+                                      fields.size() + w,
+                                      NodeIndex((first + l) * per_cell + q)));
           contacts.push_back(contact);
         }
   }
@@ -328,16 +326,14 @@ namespace mpmcd
         interpolation_weights(b, markers[i], contact.nodes_a);
         if (contact.nodes_a.empty())
           continue;
-        contact.body_a     = b;
-        contact.body_b     = numbers::invalid_unsigned_int;
-        contact.wall       = w;
-        contact.location   = markers[i];
-        contact.normal     = n;
-        contact.tangent[0] = -n[1];
-        contact.tangent[1] = n[0];
-        contact.gap        = gap;
-        contact.friction   = wall.friction;
-        contact.key        = std::make_tuple(b, fields.size() + w, cell);
+        contact.set(b,
+                    numbers::invalid_unsigned_int,
+                    w,
+                    markers[i],
+                    n,
+                    gap,
+                    wall.friction,
+                    std::make_tuple(b, fields.size() + w, cell));
         contacts.push_back(contact);
       }
   }
@@ -402,18 +398,16 @@ namespace mpmcd
                 continue;
 
               ContactPoint<dim> contact;
-              contact.body_a     = a;
-              contact.body_b     = b;
-              contact.wall       = numbers::invalid_unsigned_int;
-              contact.location   = x;
-              contact.normal     = n;
-              contact.tangent[0] = -n[1];
-              contact.tangent[1] = n[0];
-              contact.gap        = gap;
-              contact.friction   = parameters.body_friction;
+              contact.set(a,
+                          b,
+                          numbers::invalid_unsigned_int,
+                          x,
+                          n,
+                          gap,
+                          parameters.body_friction,
+                          std::make_tuple(a, b, node));
               contact.nodes_a.emplace_back(k_a, 1.);
               contact.nodes_b.emplace_back(k_b, 1.);
-              contact.key = std::make_tuple(a, b, node);
               contacts.push_back(contact);
             }
         first = last;

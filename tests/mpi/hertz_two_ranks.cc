@@ -58,31 +58,10 @@ main(int argc, char *argv[])
       mpmcd_tests::check("same number of steps",
                          serial.n_rows() == parallel.n_rows() &&
                            serial.n_rows() == 101);
-      double      max_difference = 0;
-      bool        same_newton    = true;
-      std::string worst;
-      for (unsigned int r = 0; r < std::min(serial.n_rows(), parallel.n_rows());
-           ++r)
-        {
-          for (const auto &name : serial.column_names())
-            {
-              const double a = serial.get(name, r), b = parallel.get(name, r);
-              const double scale = std::max(std::abs(a), 1e-30);
-              // The spin of the symmetric disk is round-off, compared with
-              // an absolute 1e-6 rad/s.
-              const double floor =
-                name.find("_omega") != std::string::npos ? 1e-6 : 1e-14;
-              if ((std::abs(a) > floor || std::abs(b) > floor) &&
-                  std::abs(a - b) / scale > max_difference)
-                {
-                  max_difference = std::abs(a - b) / scale;
-                  worst = name + " in row " + std::to_string(r) + ": " +
-                          std::to_string(a) + " and " + std::to_string(b);
-                }
-            }
-          same_newton = same_newton && serial.get("newton_iterations", r) ==
-                                         parallel.get("newton_iterations", r);
-        }
+      std::string  worst;
+      bool         same_newton;
+      const double max_difference =
+        mpmcd_tests::compare_statistics(serial, parallel, worst, same_newton);
       std::cerr << "largest relative difference " << max_difference << " ("
                 << worst << ")" << std::endl;
       mpmcd_tests::check("statistics agree to 1e-6", max_difference < 1e-6);

@@ -11,7 +11,7 @@
 // (The block that should stay on a wall along a grid line with turned
 // gravity creeps: it is not asserted here, see doc/step-2.)
 
-#include "../tests.h"
+#include "rolling_common.h"
 
 namespace
 {
@@ -35,20 +35,8 @@ namespace
           {"Bodies/Body 0/Shape", "rectangle"},
           {"Bodies/Body 0/Lower corner", "-5e-4, 0"},
           {"Bodies/Body 0/Upper corner", "5e-4, 5e-4"}});
-    const double theta = M_PI / 4;
     Tensor<1, 2> down, normal;
-    if (method == "rotate geometry")
-      {
-        down[0]   = -std::cos(theta);
-        down[1]   = -std::sin(theta);
-        normal[0] = -std::sin(theta);
-        normal[1] = std::cos(theta);
-      }
-    else
-      {
-        down[0]   = -1;
-        normal[1] = 1;
-      }
+    rolling::directions(method, M_PI / 4, down, normal);
     unsigned int first = 0;
     while (s.get("time", first) < ramp - 1e-12)
       ++first;

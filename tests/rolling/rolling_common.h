@@ -25,6 +25,32 @@ namespace rolling
   };
 
   /**
+   * The unit vectors down the slope and normal to it, on the grid, for the
+   * incline method @p method and angle @p theta.
+   */
+  inline void
+  directions(const std::string &method,
+             const double       theta,
+             Tensor<1, 2>      &down,
+             Tensor<1, 2>      &normal)
+  {
+    down   = Tensor<1, 2>();
+    normal = Tensor<1, 2>();
+    if (method == "rotate geometry")
+      {
+        down[0]   = -std::cos(theta);
+        down[1]   = -std::sin(theta);
+        normal[0] = -std::sin(theta);
+        normal[1] = std::cos(theta);
+      }
+    else
+      {
+        down[0]   = -1;
+        normal[1] = 1;
+      }
+  }
+
+  /**
    * Run prm/rolling.prm at resolution @p xi with the incline method
    * @p method, friction coefficient @p mu and end time @p end_time, and
    * measure it.
@@ -44,21 +70,9 @@ namespace rolling
        {"Physics/Incline angle", mpmcd::format_number(angle_degrees)},
        {"Walls/incline/Friction coefficient", mpmcd::format_number(mu)}});
 
-    // Directions down the slope and normal to it, on the grid.
     const double theta = angle_degrees * M_PI / 180;
     Tensor<1, 2> down, normal;
-    if (method == "rotate geometry")
-      {
-        down[0]   = -std::cos(theta);
-        down[1]   = -std::sin(theta);
-        normal[0] = -std::sin(theta);
-        normal[1] = std::cos(theta);
-      }
-    else
-      {
-        down[0]   = -1;
-        normal[1] = 1;
-      }
+    directions(method, theta, down, normal);
     const auto centre = [&](const unsigned int r) {
       Tensor<1, 2> c;
       c[0] = s.get("body_0_cx", r);

@@ -9,8 +9,7 @@
 //  * in every case no material point of one disk ever lies inside the other
 //    disk's outline polygon (crossing-number test against the moved
 //    outline, every step), and the kinetic plus strain energy never exceeds
-//    its initial value by more than 1% (asserted without friction; with
-//    friction it must not grow either).
+//    its initial value by more than 1%.
 
 #include "../tests.h"
 
@@ -126,33 +125,42 @@ main(int argc, char *argv[])
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                         log(false, 3);
 
-  const Run symmetric = run("1, 0", "-1, 0", "1.8e-3, 6e-4", "0", "symmetric");
-  deallog << "head-on, symmetric, frictionless:" << std::endl;
-  mpmcd_tests::check("  stays mirror-symmetric (1e-9)",
-                     symmetric.max_symmetry_error < 1e-9);
-  mpmcd_tests::check("  no point inside the other disk",
-                     symmetric.points_inside == 0);
-  mpmcd_tests::check("  energy never grows by 1%",
-                     symmetric.max_energy_growth < 0.01);
-  mpmcd_tests::check("  the disks part again", symmetric.parted);
-
-  const Run unequal = run("1, 0", "-0.5, 0", "1.8e-3, 6e-4", "0", "unequal");
-  deallog << "head-on, +1 and -0.5 m/s, frictionless:" << std::endl;
-  mpmcd_tests::check("  momentum conserved (1e-10)",
-                     unequal.max_momentum_error < 1e-10);
-  mpmcd_tests::check("  no point inside the other disk",
-                     unequal.points_inside == 0);
-  mpmcd_tests::check("  energy never grows by 1%",
-                     unequal.max_energy_growth < 0.01);
-  mpmcd_tests::check("  the disks part again", unequal.parted);
-
-  const Run oblique = run("1, 0", "-1, 0", "1.8e-3, 8.5e-4", "0.5", "oblique");
-  deallog << "oblique (b = R/2), friction 0.5:" << std::endl;
-  mpmcd_tests::check("  momentum conserved (1e-10)",
-                     oblique.max_momentum_error < 1e-10);
-  mpmcd_tests::check("  no point inside the other disk",
-                     oblique.points_inside == 0);
-  mpmcd_tests::check("  energy does not grow",
-                     oblique.max_energy_growth < 0.01);
-  mpmcd_tests::check("  the disks part again", oblique.parted);
+  struct Case
+  {
+    const char *title, *v1, *center1, *mu, *name;
+    bool        symmetric;
+  };
+  for (const Case &c : {Case{"head-on, symmetric, frictionless",
+                             "-1, 0",
+                             "1.8e-3, 6e-4",
+                             "0",
+                             "symmetric",
+                             true},
+                        Case{"head-on, +1 and -0.5 m/s, frictionless",
+                             "-0.5, 0",
+                             "1.8e-3, 6e-4",
+                             "0",
+                             "unequal",
+                             false},
+                        Case{"oblique (b = R/2), friction 0.5",
+                             "-1, 0",
+                             "1.8e-3, 8.5e-4",
+                             "0.5",
+                             "oblique",
+                             false}})
+    {
+      const Run r = run("1, 0", c.v1, c.center1, c.mu, c.name);
+      deallog << c.title << ':' << std::endl;
+      if (c.symmetric)
+        mpmcd_tests::check("  stays mirror-symmetric (1e-9)",
+                           r.max_symmetry_error < 1e-9);
+      else
+        mpmcd_tests::check("  momentum conserved (1e-10)",
+                           r.max_momentum_error < 1e-10);
+      mpmcd_tests::check("  no point inside the other disk",
+                         r.points_inside == 0);
+      mpmcd_tests::check("  energy never grows by 1%",
+                         r.max_energy_growth < 0.01);
+      mpmcd_tests::check("  the disks part again", r.parted);
+    }
 }
