@@ -1,5 +1,20 @@
 # Each category is a folder with <name>.cc or <name>.prm tests and their
-# <name>.output files, picked up by deal.II's DEAL_II_PICKUP_TESTS().
+# <name>.output files, picked up by deal.II's DEAL_II_PICKUP_TESTS(); its
+# CMakeLists.txt then calls mpmcd_lock_test_variants().
+
+# The variants of one test (<name>.release, <name>.mpirun=2.release) build
+# the same executable: never run them at the same time, or two builds of one
+# object file race under ctest -j. Call in a category's directory, after
+# DEAL_II_PICKUP_TESTS().
+function(mpmcd_lock_test_variants)
+  get_property(_tests DIRECTORY PROPERTY TESTS)
+  foreach(_test ${_tests})
+    string(REGEX REPLACE "\\.(mpirun=[0-9]+\\.)?(release|debug)$" "" _base
+                         "${_test}")
+    set_tests_properties(${_test} PROPERTIES RESOURCE_LOCK "${_base}")
+  endforeach()
+endfunction()
+
 file(GLOB _categories RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_category ${_categories})
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_category}
