@@ -3,6 +3,8 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/numbers.h>
 
+#include <deal.II/physics/transformations.h>
+
 #include <cmath>
 #include <limits>
 
@@ -185,13 +187,19 @@ namespace mpmcd
 
 
   template <int dim>
-  Point<dim>
-  RotatedShape<dim>::rotate(const Point<dim> &p, const double a) const
+  Tensor<1, dim>
+  rotate_about_z(const Tensor<1, dim> &v, const double angle)
   {
-    Point<dim> r;
-    r[0] = std::cos(a) * p[0] - std::sin(a) * p[1];
-    r[1] = std::sin(a) * p[0] + std::cos(a) * p[1];
-    return r;
+    if constexpr (dim == 2)
+      return Physics::Transformations::Rotations::rotation_matrix_2d(angle) * v;
+    else
+      {
+        Tensor<1, 3> z;
+        z[2] = 1;
+        return Physics::Transformations::Rotations::rotation_matrix_3d(
+                 Point<3>(z), angle) *
+               v;
+      }
   }
 
 
@@ -200,7 +208,7 @@ namespace mpmcd
   bool
   RotatedShape<dim>::contains(const Point<dim> &p) const
   {
-    return shape->contains(rotate(p, -angle));
+    return shape->contains(Point<dim>(rotate_about_z(p, -angle)));
   }
 
 
@@ -238,7 +246,7 @@ namespace mpmcd
   {
     std::vector<Point<dim>> points = shape->outline(spacing);
     for (auto &p : points)
-      p = rotate(p, angle);
+      p = Point<dim>(rotate_about_z(p, angle));
     return points;
   }
 
@@ -341,6 +349,10 @@ namespace mpmcd
   template class Disk<3>;
   template class Rectangle<2>;
   template class Rectangle<3>;
+  template Tensor<1, 2>
+  rotate_about_z(const Tensor<1, 2> &, double);
+  template Tensor<1, 3>
+  rotate_about_z(const Tensor<1, 3> &, double);
   template class RotatedShape<2>;
   template class RotatedShape<3>;
   template std::vector<SeedPoint<2>>

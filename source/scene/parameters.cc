@@ -537,30 +537,25 @@ namespace mpmcd
     // The incline: the geometry was given in the incline's frame.
     if (incline_angle != 0)
       {
-        AssertThrow(dim == 2, ExcNotImplemented());
-        const auto rotate = [](const Tensor<1, dim> &v, const double angle) {
-          Tensor<1, dim> r;
-          r[0] = std::cos(angle) * v[0] - std::sin(angle) * v[1];
-          r[1] = std::sin(angle) * v[0] + std::cos(angle) * v[1];
-          return r;
-        };
         if (incline_method == "rotate geometry")
           {
             for (auto &body : bodies)
               {
-                body.center   = Point<dim>(rotate(body.center, incline_angle));
-                body.velocity = rotate(body.velocity, incline_angle);
+                body.center =
+                  Point<dim>(rotate_about_z(body.center, incline_angle));
+                body.velocity = rotate_about_z(body.velocity, incline_angle);
                 body.rotation = incline_angle;
               }
             for (auto &wall : walls)
               {
-                wall.point    = Point<dim>(rotate(wall.point, incline_angle));
-                wall.normal   = rotate(wall.normal, incline_angle);
-                wall.velocity = rotate(wall.velocity, incline_angle);
+                wall.point =
+                  Point<dim>(rotate_about_z(wall.point, incline_angle));
+                wall.normal   = rotate_about_z(wall.normal, incline_angle);
+                wall.velocity = rotate_about_z(wall.velocity, incline_angle);
               }
           }
         else
-          gravity = rotate(gravity, -incline_angle);
+          gravity = rotate_about_z(gravity, -incline_angle);
       }
 
     prm.enter_subsection("Output");

@@ -2,6 +2,7 @@
 #define mpmcd_body_shape_h
 
 #include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
 
 #include <memory>
 #include <string>
@@ -127,6 +128,14 @@ namespace mpmcd
 
 
   /**
+   * @p v turned by @p angle (radians, counter-clockwise) about the z axis,
+   * with deal.II's Physics::Transformations::Rotations.
+   */
+  template <int dim>
+  Tensor<1, dim>
+  rotate_about_z(const Tensor<1, dim> &v, const double angle);
+
+  /**
    * A shape turned by an angle about the origin (2D).
    */
   template <int dim>
@@ -155,12 +164,6 @@ namespace mpmcd
     outline(const double spacing) const override;
 
   private:
-    /**
-     * @p p turned by @p angle.
-     */
-    Point<dim>
-    rotate(const Point<dim> &p, const double angle) const;
-
     const std::unique_ptr<Shape<dim>> shape;
     const double                      angle;
     Point<dim>                        lower;
