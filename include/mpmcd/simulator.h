@@ -155,8 +155,6 @@ namespace mpmcd
     std::array<double, BackgroundGrid<dim>::max_support> values;
     /** Shape gradients. */
     std::array<Tensor<1, dim>, BackgroundGrid<dim>::max_support> gradients;
-    /** Trial stress of the current Newton iterate. */
-    SymmetricTensor<2, dim> trial_stress;
     /** Displacement gradient of the current Newton iterate. */
     Tensor<2, dim> displacement_gradient;
   };

@@ -119,8 +119,18 @@ namespace mpmcd
 
 
   template <int dim>
-  SymmetricTensor<4, dim>
-  LinearElastic<dim>::tangent(const MaterialState<dim> &) const
+  Tensor<2, dim>
+  LinearElastic<dim>::step_stress(const MaterialState<dim> &state) const
+  {
+    // Small strain: the configurations of the step are not told apart.
+    return stress(state);
+  }
+
+
+
+  template <int dim>
+  Tensor<4, dim>
+  LinearElastic<dim>::step_tangent(const MaterialState<dim> &) const
   {
     return elasticity;
   }
@@ -149,8 +159,8 @@ namespace mpmcd
 
   template <int dim>
   double
-  LinearElastic<dim>::von_mises_stress(
-    const SymmetricTensor<2, dim> &stress) const
+  LinearElastic<dim>::von_mises_stress(const SymmetricTensor<2, dim> &stress,
+                                       const Tensor<2, dim> &) const
   {
     SymmetricTensor<2, 3> s;
     for (unsigned int i = 0; i < dim; ++i)

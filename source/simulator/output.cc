@@ -200,7 +200,12 @@ namespace mpmcd
         for (unsigned int d = 0; d < dim; ++d)
           for (unsigned int e = 0; e < dim; ++e)
             data.push_back(stress[d][e]);
-        data.push_back(parameters.bodies[b].material->von_mises_stress(stress));
+        Tensor<2, dim> F;
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            F[d][e] = props[P::deformation_gradient + d * dim + e];
+        data.push_back(
+          parameters.bodies[b].material->von_mises_stress(stress, F));
         data.push_back(props[P::volume] / props[P::initial_volume]);
         data.push_back(props[P::mass]);
         points.add_point(particle.get_location(), data);

@@ -184,13 +184,14 @@ namespace mpmcd
             state.old_deformation_gradient[d][e] =
               props[P::deformation_gradient + d * dim + e];
         c.displacement_gradient = grad_u;
-        c.trial_stress = parameters.bodies[c.body].material->stress(state);
+        const Tensor<2, dim> P_step =
+          parameters.bodies[c.body].material->step_stress(state);
 
         const double  V    = props[P::volume];
         double *const base = buffer.data() + offset[c.body];
         for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
-            const Tensor<1, dim> f = -V * (c.trial_stress * c.gradients[v]);
+            const Tensor<1, dim> f = -V * (P_step * c.gradients[v]);
             for (unsigned int d = 0; d < dim; ++d)
               base[c.nodes[v] * dim + d] += f[d];
           }
@@ -251,8 +252,12 @@ namespace mpmcd
              k < SymmetricTensor<2, dim>::n_independent_components;
              ++k)
           state.old_stress.access_raw_entry(k) = props[P::stress + k];
-        const SymmetricTensor<4, dim> C =
-          parameters.bodies[c.body].material->tangent(state);
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            state.old_deformation_gradient[d][e] =
+              props[P::deformation_gradient + d * dim + e];
+        const Tensor<4, dim> C =
+          parameters.bodies[c.body].material->step_tangent(state);
         const double V = props[P::volume];
 
         for (unsigned int a = 0; a < nc; ++a)

@@ -28,8 +28,11 @@ namespace mpmcd
     SymmetricTensor<2, dim>
     stress(const MaterialState<dim> &state) const override;
 
-    SymmetricTensor<4, dim>
-    tangent(const MaterialState<dim> &state) const override;
+    Tensor<2, dim>
+    step_stress(const MaterialState<dim> &state) const override;
+
+    Tensor<4, dim>
+    step_tangent(const MaterialState<dim> &state) const override;
 
     bool
     tangent_is_constant() const override;
@@ -39,7 +42,8 @@ namespace mpmcd
                           const Tensor<2, dim>          &F) const override;
 
     double
-    von_mises_stress(const SymmetricTensor<2, dim> &stress) const override;
+    von_mises_stress(const SymmetricTensor<2, dim> &stress,
+                     const Tensor<2, dim>          &F) const override;
 
     double
     p_wave_modulus() const override;

@@ -62,11 +62,21 @@ namespace mpmcd
     stress(const MaterialState<dim> &state) const = 0;
 
     /**
-     * Tangent modulus d sigma / d eps at the trial state, in the
-     * configuration at the start of the step.
+     * The stress that the residual integrates over the point's volume at the
+     * start of the step, at the trial state: the first Piola-Kirchhoff
+     * stress of the step, P = J_s sigma F_s^{-T} with F_s = I + grad(u), for
+     * a finite-strain law; the Cauchy stress itself for a small-strain law.
+     * The internal force of node i is -V_p P grad N_i(x_p).
      */
-    virtual SymmetricTensor<4, dim>
-    tangent(const MaterialState<dim> &state) const = 0;
+    virtual Tensor<2, dim>
+    step_stress(const MaterialState<dim> &state) const = 0;
+
+    /**
+     * The consistent tangent dP_ij / d(grad u)_kl of step_stress() at the
+     * trial state (material and geometric parts).
+     */
+    virtual Tensor<4, dim>
+    step_tangent(const MaterialState<dim> &state) const = 0;
 
     /**
      * Whether the tangent stays the same over a step, so that one
@@ -84,10 +94,13 @@ namespace mpmcd
                           const Tensor<2, dim>          &F) const = 0;
 
     /**
-     * Von Mises stress, with the out-of-plane stress of the 2D model.
+     * Von Mises stress of a point with Cauchy stress @p stress and
+     * deformation gradient @p F, with the out-of-plane stress of the 2D
+     * model.
      */
     virtual double
-    von_mises_stress(const SymmetricTensor<2, dim> &stress) const = 0;
+    von_mises_stress(const SymmetricTensor<2, dim> &stress,
+                     const Tensor<2, dim>          &F) const = 0;
 
     /**
      * The P-wave modulus (lambda + 2 mu of the model) in the undeformed
