@@ -139,6 +139,55 @@ namespace mpmcd
 
 
   /**
+   * Where a wall is at the start of the step and how it moves over it: its
+   * prescribed velocity, or the servo's for a stress-controlled wall.
+   */
+  template <int dim>
+  struct WallState
+  {
+    /** A point on the plane at the start of the step. */
+    Point<dim> point;
+    /** Velocity over the step. */
+    Tensor<1, dim> velocity;
+  };
+
+
+
+  /**
+   * The state of a rigid body ('Bodies/Body k/Rigid'): in 2D three degrees
+   * of freedom, the centre of mass and the rotation about it, with their
+   * rates, replicated on every rank. Its nodal field holds the rigid motion
+   * at the nodes, u_k = U + theta e_z x (x_k - X), so that the contact
+   * operators see it like any other body.
+   */
+  template <int dim>
+  struct RigidBodyState
+  {
+    /** Mass of the body's points. */
+    double mass = 0;
+    /** Moment of inertia of the points about the centre of mass. */
+    double inertia = 0;
+    /** Centre of mass at the start of the step. */
+    Point<dim> center;
+    /** Velocity of the centre of mass. */
+    Tensor<1, dim> velocity;
+    /** Angular velocity. */
+    double angular_velocity = 0;
+    /** Acceleration of the centre of mass. */
+    Tensor<1, dim> acceleration;
+    /** Angular acceleration. */
+    double angular_acceleration = 0;
+    /**
+     * Inverse of sum_k m_k B_k^T B_k over the body's nodes, B_k the rigid
+     * modes at node k: it maps nodal vectors in the range of the modes back
+     * to the three rigid coordinates.
+     */
+    FullMatrix<double> nodal_gram_inverse;
+  };
+
+
+
+  /**
    * Per-step scratch data of one material point: its cell, nodes and shape
    * functions, stored in a vector indexed by get_local_index().
    */
@@ -245,6 +294,12 @@ namespace mpmcd
      */
     const Vector<double> &
     get_contact_impulses() const;
+
+    /**
+     * The convergence history of the last step's Newton iterations.
+     */
+    const NewtonMonitor &
+    get_newton_monitor() const;
 
     /**
      * The contact problem of the last Newton iteration (for tests).
@@ -414,6 +469,83 @@ namespace mpmcd
     /** @} */
 
     // ---------------------------------------------------------------------
+    /** @name Rigid bodies: three degrees of freedom through the same
+     * operators */
+    /** @{ */
+
+    /**
+     * Whether body @p b is rigid.
+     */
+    bool
+    is_rigid(const unsigned int b) const;
+
+    /**
+     * Mass, centre and inertia of the rigid bodies from their points, and
+     * their initial motion; once at the start.
+     */
+    void
+    initialize_rigid_bodies();
+
+    /**
+     * After the transfer to the grid: the rigid bodies' nodal velocity and
+     * acceleration become the rigid motion at the nodes.
+     */
+    void
+    set_rigid_nodal_fields();
+
+    /**
+     * The generalised force B^T f (force, then moment about the centre) of
+     * the nodal vector @p f of rigid body @p b.
+     */
+    Vector<double>
+    rigid_resultant(const unsigned int b, const Vector<double> &f) const;
+
+    /**
+     * The nodal vector B q of the rigid coordinates @p q of body @p b.
+     */
+    void
+    rigid_to_nodes(const unsigned int    b,
+                   const Vector<double> &q,
+                   Vector<double>       &nodal) const;
+
+    /**
+     * The rigid coordinates of a nodal vector @p u of body @p b that lies in
+     * the range of its modes (mass-weighted least squares, exact there).
+     */
+    Vector<double>
+    rigid_from_nodes(const unsigned int b, const Vector<double> &u) const;
+
+    /**
+     * The residual of rigid body @p b at the current displacement: the
+     * generalised external force minus the inertia of the trapezoidal rule,
+     * spread over the nodes so that B^T r is that generalised residual.
+     */
+    void
+    assemble_rigid_residual(const unsigned int b);
+
+    /**
+     * The instantaneous compliance W of the contacts on rigid bodies
+     * (d_c . d_c' / m + (r_c x d_c)(r_c' x d_c') / I), added to @p W.
+     */
+    void
+    add_rigid_impact_compliance(ContactCompliance &W) const;
+
+    /**
+     * Apply the impulses @p impulses (normal, tangential per contact) to the
+     * rigid bodies' state and nodal start velocities.
+     */
+    void
+    apply_rigid_impulses(const Vector<double> &impulses);
+
+    /**
+     * Move the rigid bodies' points and outlines by their converged step
+     * (the rotation exactly) and update their state.
+     */
+    void
+    rigid_grid_to_particles();
+    /** @} */
+
+    // ---------------------------------------------------------------------
     /** @name Phase 6: back to the points */
     /** @{ */
 
@@ -437,8 +569,69 @@ namespace mpmcd
     /** @} */
 
     // ---------------------------------------------------------------------
-    /** @name Phase 7: measurements and output */
+    /** @name Phase 7: the walls move */
     /** @{ */
+
+    /**
+     * The force of the bodies on wall @p w in the step just solved (contact
+     * forces and the mean force of the start impulses).
+     */
+    Tensor<1, dim>
+    wall_force(const unsigned int w) const;
+
+    /**
+     * Move every wall by its velocity over the step just solved; a
+     * stress-controlled wall then sets its velocity for the next step from
+     * the stress it measured.
+     */
+    void
+    move_walls();
+
+    /**
+     * Width of the box ('Box/Walls'): the distance of the right wall from
+     * the left along the left wall's normal.
+     */
+    double
+    box_width() const;
+
+    /**
+     * Height of the box: the distance of the top wall from the bottom along
+     * the bottom wall's normal.
+     */
+    double
+    box_height() const;
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Phase 8: measurements and output */
+    /** @{ */
+
+    /**
+     * Per body: the bodies it touches in the current step (a contact with a
+     * positive normal force or impulse), sorted.
+     */
+    std::vector<std::vector<unsigned int>>
+    touching_bodies() const;
+
+    /**
+     * The area covered by two bodies' outlines at once, summed over the
+     * pairs of bodies with contact candidates.
+     */
+    double
+    total_overlap_area() const;
+
+    /**
+     * Write bodies-NNNNN.csv: per body its centroid, area, the number of
+     * bodies it touches and its elongation.
+     */
+    void
+    write_body_table();
+
+    /**
+     * Write the packing at the end of the run ('Packing/Write file').
+     */
+    void
+    write_final_packing() const;
 
     /**
      * Append the step's row to the statistics.
@@ -474,8 +667,12 @@ namespace mpmcd
     std::vector<Outline<dim>>       outlines;
     types::particle_index           n_initial_particles;
 
-    std::vector<BodyField<dim>>  fields;
-    std::vector<PointCache<dim>> cache;
+    std::vector<BodyField<dim>>      fields;
+    std::vector<RigidBodyState<dim>> rigid_states;
+    std::vector<PointCache<dim>>     cache;
+
+    std::vector<WallState<dim>> wall_states;
+    double                      initial_box_height;
 
     std::vector<ContactPoint<dim>> contacts;
     ContactProblem                 contact_problem;

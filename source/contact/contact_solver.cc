@@ -51,6 +51,104 @@ namespace mpmcd
 
 
 
+  void
+  ContactCompliance::reinit(const unsigned int m, const unsigned int n)
+  {
+    Assert(m % 2 == 0 && n % 2 == 0, ExcInternalError());
+    n_rows = m;
+    columns.assign(n / 2, Column());
+  }
+
+
+
+  unsigned int
+  ContactCompliance::m() const
+  {
+    return n_rows;
+  }
+
+
+
+  unsigned int
+  ContactCompliance::n() const
+  {
+    return 2 * columns.size();
+  }
+
+
+
+  double
+  ContactCompliance::operator()(const unsigned int i,
+                                const unsigned int j) const
+  {
+    AssertIndexRange(i, n_rows);
+    AssertIndexRange(j / 2, columns.size());
+    const auto it = columns[j / 2].find(i / 2);
+    return it == columns[j / 2].end() ? 0. : it->second[2 * (i % 2) + j % 2];
+  }
+
+
+
+  double &
+  ContactCompliance::operator()(const unsigned int i, const unsigned int j)
+  {
+    AssertIndexRange(i, n_rows);
+    AssertIndexRange(j / 2, columns.size());
+    auto it = columns[j / 2].find(i / 2);
+    if (it == columns[j / 2].end())
+      it = columns[j / 2]
+             .emplace(i / 2, std::array<double, 4>{{0, 0, 0, 0}})
+             .first;
+    return it->second[2 * (i % 2) + j % 2];
+  }
+
+
+
+  void
+  ContactCompliance::vmult_add(Vector<double> &v, const Vector<double> &f) const
+  {
+    for (unsigned int c = 0; c < columns.size(); ++c)
+      for (const auto &[c2, block] : columns[c])
+        {
+          v[2 * c2] += block[0] * f[2 * c] + block[1] * f[2 * c + 1];
+          v[2 * c2 + 1] += block[2] * f[2 * c] + block[3] * f[2 * c + 1];
+        }
+  }
+
+
+
+  void
+  ContactCompliance::copy_from(const FullMatrix<double> &G)
+  {
+    reinit(G.m(), G.n());
+    for (unsigned int i = 0; i < G.m(); ++i)
+      for (unsigned int j = 0; j < G.n(); ++j)
+        if (G(i, j) != 0)
+          (*this)(i, j) = G(i, j);
+  }
+
+
+
+  const ContactCompliance::Column &
+  ContactCompliance::column(const unsigned int c) const
+  {
+    AssertIndexRange(c, columns.size());
+    return columns[c];
+  }
+
+
+
+  std::size_t
+  ContactCompliance::n_blocks() const
+  {
+    std::size_t n = 0;
+    for (const auto &column : columns)
+      n += column.size();
+    return n;
+  }
+
+
+
   ContactSolverResult
   solve_contacts(const ContactProblem &problem,
                  Vector<double>       &forces,
@@ -77,18 +175,27 @@ namespace mpmcd
           {
             const unsigned int in = 2 * c, it = 2 * c + 1;
             const double       old_n = forces[in], old_t = forces[it];
+            const auto        &column = G.column(c);
+            const auto         self   = column.find(c);
+            // A contact on no mass has no compliance and takes no force.
+            if (self == column.end() || self->second[0] <= 0)
+              continue;
+            const std::array<double, 4> &d = self->second;
             // Velocity without this contact's own contribution.
-            const double w_n  = v[in] - G(in, in) * old_n - G(in, it) * old_t;
-            const double w_t  = v[it] - G(it, in) * old_n - G(it, it) * old_t;
-            const double g[3] = {G(in, in), G(in, it), G(it, it)};
+            const double w_n  = v[in] - d[0] * old_n - d[1] * old_t;
+            const double w_t  = v[it] - d[2] * old_n - d[3] * old_t;
+            const double g[3] = {d[0], d[1], d[3]};
             double       f[2];
             solve_local_contact(
               g, w_n, w_t, problem.lower_bound[c], problem.friction[c], f);
             const double dn = f[0] - old_n, dt = f[1] - old_t;
             if (dn != 0 || dt != 0)
               {
-                for (unsigned int i = 0; i < 2 * n; ++i)
-                  v[i] += G(i, in) * dn + G(i, it) * dt;
+                for (const auto &[c2, block] : column)
+                  {
+                    v[2 * c2] += block[0] * dn + block[1] * dt;
+                    v[2 * c2 + 1] += block[2] * dn + block[3] * dt;
+                  }
                 forces[in] = f[0];
                 forces[it] = f[1];
               }

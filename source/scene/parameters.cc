@@ -1,4 +1,5 @@
 #include <mpmcd/body/shape.h>
+#include <mpmcd/scene/packing.h>
 #include <mpmcd/scene/parameters.h>
 
 #include <deal.II/base/exceptions.h>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace mpmcd
@@ -67,6 +69,130 @@ namespace mpmcd
     require(const bool condition, const std::string &message)
     {
       AssertThrow(condition, ExcMessage(message));
+    }
+
+
+
+    /**
+     * Declare the entries of one body in the current subsection: its shape
+     * (if @p with_shape), motion, density, seeding, material and whether it
+     * is rigid.
+     */
+    template <int dim>
+    void
+    declare_body_entries(ParameterHandler &prm, const bool with_shape)
+    {
+      if (with_shape)
+        {
+          prm.declare_entry("Shape",
+                            "disk",
+                            Patterns::Selection("disk|rectangle"),
+                            "Initial shape of the body.");
+          prm.declare_entry("Center",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Centre of a disk [m].");
+          prm.declare_entry("Radius",
+                            "5e-4",
+                            Patterns::Double(),
+                            "Radius of a disk [m]; must be positive.");
+          prm.declare_entry("Lower corner",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Lower corner of a rectangle [m].");
+          prm.declare_entry("Upper corner",
+                            zero_vector<dim>(),
+                            vector_pattern<dim>(),
+                            "Upper corner of a rectangle [m].");
+        }
+      prm.declare_entry("Velocity",
+                        zero_vector<dim>(),
+                        vector_pattern<dim>(),
+                        "Initial velocity [m/s].");
+      prm.declare_entry("Density",
+                        "990",
+                        Patterns::Double(),
+                        "Mass density [kg/m^3]; must be positive.");
+      prm.declare_entry("Points per cell",
+                        "2",
+                        Patterns::Integer(1, 8),
+                        "Material points per cell and direction (2 gives "
+                        "the paper's 2x2 per cell).");
+      prm.declare_entry("Material",
+                        "linear elastic",
+                        Patterns::Selection(MaterialFactory<dim>::names()),
+                        "Constitutive law of the body, set in its "
+                        "subsection of the same name. " +
+                          MaterialFactory<dim>::descriptions());
+      MaterialFactory<dim>::declare_parameters(prm);
+      prm.declare_entry("Angular velocity",
+                        "0",
+                        Patterns::Double(),
+                        "Initial angular velocity about the body's centre "
+                        "of mass [rad/s] (2D), added to 'Velocity'.");
+      prm.declare_entry(
+        "Rigid",
+        "false",
+        Patterns::Bool(),
+        "Whether the body moves as a rigid body: three degrees of freedom in "
+        "2D (the paper's limit of frozen internal degrees of freedom, plain "
+        "Contact Dynamics), through the same contact solver; its material "
+        "is not used. Its points carry its mass and give the contact "
+        "normals.");
+    }
+
+
+
+    /**
+     * Parse the entries of one body (declared by declare_body_entries) from
+     * the current subsection @p section of @p prm into @p body, with its
+     * shape if @p with_shape.
+     */
+    template <int dim>
+    void
+    parse_body_entries(ParameterHandler    &prm,
+                       const std::string   &section,
+                       const bool           with_shape,
+                       BodyParameters<dim> &body)
+    {
+      if (with_shape)
+        {
+          body.shape  = prm.get("Shape");
+          body.center = Point<dim>(get_vector<dim>(prm, "Center"));
+          body.radius = prm.get_double("Radius");
+          body.lower  = Point<dim>(get_vector<dim>(prm, "Lower corner"));
+          body.upper  = Point<dim>(get_vector<dim>(prm, "Upper corner"));
+        }
+      body.velocity             = get_vector<dim>(prm, "Velocity");
+      body.density              = prm.get_double("Density");
+      body.points_per_direction = prm.get_integer("Points per cell");
+      body.material_name        = prm.get("Material");
+      body.rigid                = prm.get_bool("Rigid");
+      body.angular_velocity     = prm.get_double("Angular velocity");
+      try
+        {
+          body.material = MaterialFactory<dim>::create(body.material_name, prm);
+        }
+      catch (const std::exception &e)
+        {
+          require(false,
+                  "In subsection '" + section +
+                    MaterialFactory<dim>::subsection_name(body.material_name) +
+                    "': " + error_message(e));
+        }
+      require(body.density > 0,
+              "Parameter '" + section + "Density' must be positive.");
+      if (!with_shape)
+        return;
+      if (body.shape == "disk")
+        require(body.radius > 0,
+                "Parameter '" + section + "Radius' must be positive.");
+      else
+        for (unsigned int d = 0; d < dim; ++d)
+          require(body.upper[d] > body.lower[d],
+                  "Parameters '" + section + "Upper corner' and '" + section +
+                    "Lower corner': the rectangle must have positive "
+                    "extent in every coordinate.");
     }
   } // namespace
 
@@ -271,52 +397,14 @@ namespace mpmcd
     {
       prm.declare_entry("Number of bodies",
                         "1",
-                        Patterns::Integer(1),
-                        "Number of bodies; each has a subsection 'Body k', k "
-                        "= 0, 1, ...");
+                        Patterns::Integer(0),
+                        "Number of bodies given one by one; each has a "
+                        "subsection 'Body k', k = 0, 1, ... Bodies of a "
+                        "'Packing' follow them.");
       for (unsigned int b = 0; b < n_bodies; ++b)
         {
           prm.enter_subsection("Body " + std::to_string(b));
-          prm.declare_entry("Shape",
-                            "disk",
-                            Patterns::Selection("disk|rectangle"),
-                            "Initial shape of the body.");
-          prm.declare_entry("Center",
-                            zero_vector<dim>(),
-                            vector_pattern<dim>(),
-                            "Centre of a disk [m].");
-          prm.declare_entry("Radius",
-                            "5e-4",
-                            Patterns::Double(),
-                            "Radius of a disk [m]; must be positive.");
-          prm.declare_entry("Lower corner",
-                            zero_vector<dim>(),
-                            vector_pattern<dim>(),
-                            "Lower corner of a rectangle [m].");
-          prm.declare_entry("Upper corner",
-                            zero_vector<dim>(),
-                            vector_pattern<dim>(),
-                            "Upper corner of a rectangle [m].");
-          prm.declare_entry("Velocity",
-                            zero_vector<dim>(),
-                            vector_pattern<dim>(),
-                            "Initial velocity [m/s].");
-          prm.declare_entry("Density",
-                            "990",
-                            Patterns::Double(),
-                            "Mass density [kg/m^3]; must be positive.");
-          prm.declare_entry("Points per cell",
-                            "2",
-                            Patterns::Integer(1, 8),
-                            "Material points per cell and direction (2 gives "
-                            "the paper's 2x2 per cell).");
-          prm.declare_entry("Material",
-                            "linear elastic",
-                            Patterns::Selection(MaterialFactory<dim>::names()),
-                            "Constitutive law of the body, set in its "
-                            "subsection of the same name. " +
-                              MaterialFactory<dim>::descriptions());
-          MaterialFactory<dim>::declare_parameters(prm);
+          declare_body_entries<dim>(prm, true);
           prm.leave_subsection();
         }
     }
@@ -351,8 +439,110 @@ namespace mpmcd
                             Patterns::Double(0),
                             "Coulomb friction coefficient between the wall "
                             "and the bodies.");
+          prm.declare_entry(
+            "Control",
+            "velocity",
+            Patterns::Selection("velocity|stress"),
+            "How the wall moves: 'velocity', with its prescribed 'Velocity'; "
+            "'stress', along its normal by a servo that holds the "
+            "compressive stress 'Target stress' (normal force over the "
+            "width of the box, 'Box/Walls'): its speed is 'Maximum speed' "
+            "times (target - measured)/target, clipped to +-'Maximum "
+            "speed', set after every step from that step's force.");
+          prm.declare_entry("Target stress",
+                            "0",
+                            Patterns::Double(0),
+                            "The compressive stress a stress-controlled wall "
+                            "holds [Pa].");
+          prm.declare_entry("Maximum speed",
+                            "1",
+                            Patterns::Double(0),
+                            "Largest speed of a stress-controlled wall "
+                            "[m/s].");
           prm.leave_subsection();
         }
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Box");
+    {
+      prm.declare_entry(
+        "Walls",
+        "",
+        Patterns::List(Patterns::Anything(), 0, 4),
+        "The walls of a rectangular box, in the order left, right, bottom, "
+        "top (names from 'Walls/Names'), or empty. With a box, "
+        "statistics.csv has box_height, vertical_strain (ln(h0/h)), "
+        "top_stress (top wall force over the box width), packing_fraction "
+        "(solid volume over box area) and overlap_area over the box area.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Packing");
+    {
+      prm.declare_entry(
+        "Source",
+        "none",
+        Patterns::Selection("none|file|random"),
+        "Disks added to the bodies of 'Bodies': 'none'; 'file', one disk a "
+        "line 'x y r' from 'File' (lines starting with # are comments); "
+        "'random', 'Number of disks' placed at random without overlap in "
+        "the box from 'Box lower corner' to 'Box upper corner'. Every disk "
+        "takes the entries of the subsection 'Grains'.");
+      prm.declare_entry("File",
+                        "",
+                        Patterns::Anything(),
+                        "The packing file (Source = file); a relative path "
+                        "is taken from the directory the program runs in.");
+      prm.declare_entry("Number of disks",
+                        "30",
+                        Patterns::Integer(1),
+                        "Number of disks (Source = random).");
+      prm.declare_entry("Mean radius",
+                        "5e-4",
+                        Patterns::Double(0),
+                        "Mean radius of the disks [m] (Source = random).");
+      prm.declare_entry("Polydispersity",
+                        "0.1",
+                        Patterns::Double(0, 0.99),
+                        "Radii uniform in [r(1-p), r(1+p)] (Source = random).");
+      prm.declare_entry("Box lower corner",
+                        zero_vector<dim>(),
+                        vector_pattern<dim>(),
+                        "Lower corner of the box the random disks are placed "
+                        "in [m].");
+      prm.declare_entry("Box upper corner",
+                        constant_vector<dim>("1e-2"),
+                        vector_pattern<dim>(),
+                        "Upper corner of the box the random disks are placed "
+                        "in [m].");
+      prm.declare_entry("Minimum gap",
+                        "0",
+                        Patterns::Double(0),
+                        "Least distance between two random disks and from a "
+                        "disk to the box [m].");
+      prm.declare_entry("Seed",
+                        "1",
+                        Patterns::Integer(0),
+                        "Seed of the random placement: the same seed gives "
+                        "the same packing on every machine.");
+      prm.declare_entry("Top wall",
+                        "",
+                        Patterns::Anything(),
+                        "Name of a wall that is moved along its normal, "
+                        "before the run, until it touches the packing (the "
+                        "box height h0 of a prepared packing); empty: none.");
+      prm.declare_entry(
+        "Write file",
+        "",
+        Patterns::Anything(),
+        "File name, in the output directory, that the packing at the end of "
+        "the run is written to (one disk a line 'x y r': the centroid of "
+        "each body's outline and the radius of a disk of its area), to be "
+        "read by another scene with Source = file; empty: none.");
+      prm.enter_subsection("Grains");
+      declare_body_entries<dim>(prm, false);
+      prm.leave_subsection();
     }
     prm.leave_subsection();
 
@@ -472,43 +662,17 @@ namespace mpmcd
       {
         const std::string section = "Bodies/Body " + std::to_string(b) + "/";
         prm.enter_subsection("Body " + std::to_string(b));
-        BodyParameters<dim> &body = bodies[b];
-        body.shape                = prm.get("Shape");
-        body.center               = Point<dim>(get_vector<dim>(prm, "Center"));
-        body.radius               = prm.get_double("Radius");
-        body.lower    = Point<dim>(get_vector<dim>(prm, "Lower corner"));
-        body.upper    = Point<dim>(get_vector<dim>(prm, "Upper corner"));
-        body.velocity = get_vector<dim>(prm, "Velocity");
-        body.density  = prm.get_double("Density");
-        body.points_per_direction = prm.get_integer("Points per cell");
-        body.material_name        = prm.get("Material");
         try
           {
-            body.material =
-              MaterialFactory<dim>::create(body.material_name, prm);
+            parse_body_entries(prm, section, true, bodies[b]);
           }
-        catch (const std::exception &e)
+        catch (...)
           {
             prm.leave_subsection();
             prm.leave_subsection();
-            require(false,
-                    "In subsection '" + section +
-                      MaterialFactory<dim>::subsection_name(
-                        body.material_name) +
-                      "': " + error_message(e));
+            throw;
           }
         prm.leave_subsection();
-        require(body.density > 0,
-                "Parameter '" + section + "Density' must be positive.");
-        if (body.shape == "disk")
-          require(body.radius > 0,
-                  "Parameter '" + section + "Radius' must be positive.");
-        else
-          for (unsigned int d = 0; d < dim; ++d)
-            require(body.upper[d] > body.lower[d],
-                    "Parameters '" + section + "Upper corner' and '" + section +
-                      "Lower corner': the rectangle must have positive "
-                      "extent in every coordinate.");
       }
     prm.leave_subsection();
 
@@ -520,12 +684,21 @@ namespace mpmcd
       {
         prm.enter_subsection(name);
         WallParameters<dim> wall;
-        wall.name     = name;
-        wall.point    = Point<dim>(get_vector<dim>(prm, "Point"));
-        wall.normal   = get_vector<dim>(prm, "Normal");
-        wall.velocity = get_vector<dim>(prm, "Velocity");
-        wall.friction = prm.get_double("Friction coefficient");
+        wall.name          = name;
+        wall.point         = Point<dim>(get_vector<dim>(prm, "Point"));
+        wall.normal        = get_vector<dim>(prm, "Normal");
+        wall.velocity      = get_vector<dim>(prm, "Velocity");
+        wall.friction      = prm.get_double("Friction coefficient");
+        wall.control       = prm.get("Control");
+        wall.target_stress = prm.get_double("Target stress");
+        wall.max_speed     = prm.get_double("Maximum speed");
         prm.leave_subsection();
+        if (wall.control == "stress")
+          require(wall.target_stress > 0 && wall.max_speed > 0,
+                  "Parameters 'Walls/" + name + "/Target stress' and 'Walls/" +
+                    name +
+                    "/Maximum speed': a stress-controlled wall needs both "
+                    "positive.");
         require(wall.normal.norm() > 0,
                 "Parameter 'Walls/" + name +
                   "/Normal' must be a non-zero vector.");
@@ -533,6 +706,124 @@ namespace mpmcd
         walls.push_back(wall);
       }
     prm.leave_subsection();
+
+    const auto wall_index = [&](const std::string &name,
+                                const std::string &parameter) {
+      for (unsigned int w = 0; w < walls.size(); ++w)
+        if (walls[w].name == name)
+          return w;
+      require(false,
+              "Parameter '" + parameter + "': there is no wall named '" + name +
+                "' in 'Walls/Names'.");
+      return numbers::invalid_unsigned_int;
+    };
+
+    prm.enter_subsection("Box");
+    const std::vector<std::string> box_names =
+      Utilities::split_string_list(prm.get("Walls"), ',');
+    prm.leave_subsection();
+    require(box_names.empty() || box_names.size() == 4,
+            "Parameter 'Box/Walls' must name four walls (left, right, bottom, "
+            "top) or none.");
+    box_walls.clear();
+    for (const auto &name : box_names)
+      box_walls.push_back(wall_index(name, "Box/Walls"));
+    for (const auto &wall : walls)
+      require(wall.control != "stress" || !box_walls.empty(),
+              "Parameter 'Walls/" + wall.name +
+                "/Control' = stress needs the box ('Box/Walls') whose width "
+                "turns the wall's force into a stress.");
+
+    n_listed_bodies = bodies.size();
+    prm.enter_subsection("Packing");
+    packing_source                   = prm.get("Source");
+    packing_file                     = prm.get("File");
+    packing_output_file              = prm.get("Write file");
+    const std::string       top_wall = prm.get("Top wall");
+    std::vector<PackedDisk> disks;
+    if (packing_source == "file")
+      {
+        require(!packing_file.empty(),
+                "Parameter 'Packing/File' must name a file when "
+                "'Packing/Source' = file.");
+        try
+          {
+            disks = read_packing(packing_file);
+          }
+        catch (const std::exception &e)
+          {
+            prm.leave_subsection();
+            require(false, "Parameter 'Packing/File': " + error_message(e));
+          }
+      }
+    else if (packing_source == "random")
+      {
+        PackingParameters random;
+        random.n_disks             = prm.get_integer("Number of disks");
+        random.mean_radius         = prm.get_double("Mean radius");
+        random.polydispersity      = prm.get_double("Polydispersity");
+        const Tensor<1, dim> lower = get_vector<dim>(prm, "Box lower corner");
+        const Tensor<1, dim> upper = get_vector<dim>(prm, "Box upper corner");
+        random.lower               = Point<2>(lower[0], lower[1]);
+        random.upper               = Point<2>(upper[0], upper[1]);
+        random.minimum_gap         = prm.get_double("Minimum gap");
+        random.seed                = prm.get_integer("Seed");
+        try
+          {
+            disks = generate_random_packing(random);
+          }
+        catch (const std::exception &e)
+          {
+            prm.leave_subsection();
+            require(false, "In subsection 'Packing': " + error_message(e));
+          }
+      }
+    if (!disks.empty())
+      {
+        BodyParameters<dim> grain;
+        prm.enter_subsection("Grains");
+        try
+          {
+            parse_body_entries(prm, "Packing/Grains/", false, grain);
+          }
+        catch (...)
+          {
+            prm.leave_subsection();
+            prm.leave_subsection();
+            throw;
+          }
+        prm.leave_subsection();
+        grain.shape = "disk";
+        for (const auto &disk : disks)
+          {
+            BodyParameters<dim> body = grain;
+            for (unsigned int d = 0; d < 2; ++d)
+              body.center[d] = disk.center[d];
+            body.radius = disk.radius;
+            bodies.push_back(body);
+          }
+      }
+    prm.leave_subsection();
+    require(!bodies.empty(),
+            "The scene has no bodies: set 'Bodies/Number of bodies' to at "
+            "least 1 or give a packing ('Packing/Source').");
+
+    // A wall moved onto the packing: along its normal until it touches.
+    packing_top_wall = numbers::invalid_unsigned_int;
+    if (!top_wall.empty())
+      {
+        packing_top_wall = wall_index(top_wall, "Packing/Top wall");
+        require(!disks.empty(),
+                "Parameter 'Packing/Top wall' needs a packing "
+                "('Packing/Source').");
+        WallParameters<dim> &wall  = walls[packing_top_wall];
+        double               shift = std::numeric_limits<double>::max();
+        for (unsigned int b = n_listed_bodies; b < bodies.size(); ++b)
+          shift = std::min(shift,
+                           (bodies[b].center - wall.point) * wall.normal -
+                             bodies[b].radius);
+        wall.point += shift * wall.normal;
+      }
 
     // The incline: the geometry was given in the incline's frame.
     if (incline_angle != 0)

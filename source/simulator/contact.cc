@@ -90,10 +90,13 @@ namespace mpmcd
       at_node;
     for (unsigned int c = 0; c < n; ++c)
       {
-        for (const auto &[k, w] : contacts[c].nodes_a)
-          at_node[{contacts[c].body_a, k}].emplace_back(c, w);
-        for (const auto &[k, w] : contacts[c].nodes_b)
-          at_node[{contacts[c].body_b, k}].emplace_back(c, -w);
+        if (!is_rigid(contacts[c].body_a))
+          for (const auto &[k, w] : contacts[c].nodes_a)
+            at_node[{contacts[c].body_a, k}].emplace_back(c, w);
+        if (contacts[c].body_b != numbers::invalid_unsigned_int &&
+            !is_rigid(contacts[c].body_b))
+          for (const auto &[k, w] : contacts[c].nodes_b)
+            at_node[{contacts[c].body_b, k}].emplace_back(c, -w);
       }
     impact.compliance.reinit(2 * n, 2 * n);
     for (const auto &[node, list] : at_node)
@@ -117,6 +120,7 @@ namespace mpmcd
                     w * w2 * (d * d2) / m;
                 }
       }
+    add_rigid_impact_compliance(impact.compliance);
     impact.free_velocity = v_start;
 
     // The impulses are a velocity correction: where redundant contacts
@@ -132,6 +136,8 @@ namespace mpmcd
     // The impulses change the nodal velocities at the start of the step.
     for (unsigned int b = 0; b < nb; ++b)
       {
+        if (is_rigid(b))
+          continue;
         Vector<double> nodal;
         contact_nodal_forces(b, contact_impulses, nodal);
         BodyField<dim> &field = fields[b];
@@ -140,6 +146,7 @@ namespace mpmcd
             field.impulse_velocity[i] = nodal[i] / field.mass[i];
         field.velocity += field.impulse_velocity;
       }
+    apply_rigid_impulses(contact_impulses);
   }
 
 
@@ -154,7 +161,7 @@ namespace mpmcd
     if (field.dofs.n_nodes() == 0)
       return;
     const double         h     = grid.cell_size();
-    const Point<dim>     plane = wall.point + wall.velocity * time;
+    const Point<dim>     plane = wall_states[w].point;
     const Tensor<1, dim> n     = wall.normal;
 
     // Contacts lie where the wall's line crosses the grid lines that are
@@ -298,7 +305,7 @@ namespace mpmcd
     if (fields[b].dofs.n_nodes() == 0)
       return;
     const double         h     = grid.cell_size();
-    const Point<dim>     plane = wall.point + wall.velocity * time;
+    const Point<dim>     plane = wall_states[w].point;
     const Tensor<1, dim> n     = wall.normal;
 
     // One contact per grid cell that holds outline markers near the wall:
@@ -517,7 +524,7 @@ namespace mpmcd
                 rel[d] -= w * v[contact.body_b][k * dim + d];
           }
         else
-          rel -= parameters.walls[contact.wall].velocity;
+          rel -= wall_states[contact.wall].velocity;
         result[2 * c]     = rel * contact.normal;
         result[2 * c + 1] = rel * contact.tangent;
       }

@@ -41,6 +41,13 @@ namespace mpmcd
   {
     validate_scene();
     seed_bodies();
+    initialize_rigid_bodies();
+    for (const auto &wall : parameters.walls)
+      wall_states.push_back({wall.point,
+                             wall.control == "stress" ?
+                               wall.max_speed * wall.normal :
+                               wall.velocity});
+    initial_box_height = parameters.box_walls.empty() ? 0. : box_height();
     // Created last, so that a scene rejected above leaves no timer to
     // report during the unwinding.
     timer = std::make_unique<TimerOutput>(mpi_communicator,
@@ -117,6 +124,16 @@ namespace mpmcd
                                        grid.lower_corner(),
                                        h,
                                        body.points_per_direction);
+        // The centre of the seeds, for the initial rotation.
+        Point<dim> center;
+        double     volume = 0;
+        for (const auto &seed : seeds)
+          {
+            center += seed.volume * seed.location;
+            volume += seed.volume;
+          }
+        if (volume > 0)
+          center /= volume;
         for (const auto &seed : seeds)
           {
             std::vector<double> prop(P::n_properties, 0.);
@@ -127,6 +144,11 @@ namespace mpmcd
             for (unsigned int d = 0; d < dim; ++d)
               {
                 prop[P::velocity + d] = body.velocity[d];
+                if (dim == 2)
+                  prop[P::velocity + d] +=
+                    body.angular_velocity * (d == 0 ?
+                                               -(seed.location[1] - center[1]) :
+                                               seed.location[0] - center[0]);
                 // The initial acceleration of the stress-free state, so that
                 // the trapezoidal rule starts consistently.
                 prop[P::acceleration + d] = parameters.gravity_at(0)[d];
@@ -254,6 +276,7 @@ namespace mpmcd
         }
         time += dt;
         ++step;
+        move_walls();
         {
           TimerOutput::Scope t(*timer, "6 output");
           record_statistics();
@@ -266,6 +289,8 @@ namespace mpmcd
     if (parameters.output_interval > 0 &&
         step % parameters.output_interval != 0)
       write_fields();
+    if (!parameters.packing_output_file.empty())
+      write_final_packing();
     pcout << "Output written to " << parameters.output_directory << "/"
           << std::endl;
     if (parameters.timer_summary)
@@ -352,6 +377,15 @@ namespace mpmcd
   Simulator<dim>::get_contact_impulses() const
   {
     return contact_impulses;
+  }
+
+
+
+  template <int dim>
+  const NewtonMonitor &
+  Simulator<dim>::get_newton_monitor() const
+  {
+    return monitor;
   }
 
 

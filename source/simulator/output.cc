@@ -1,8 +1,11 @@
+#include <mpmcd/contact/polygon_overlap.h>
 #include <mpmcd/output/point_output.h>
+#include <mpmcd/scene/packing.h>
 #include <mpmcd/simulator.h>
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -24,7 +27,7 @@ namespace mpmcd
     // moments m x^2, m y^2 and m (x v_y - y v_x) about the origin for the
     // angular velocity. Minima: the points' distance to each wall.
     const unsigned int  per = 1 + 2 * dim + 3;
-    std::vector<double> sums(2 + nb * per, 0.);
+    std::vector<double> sums(3 + nb * per, 0.);
     std::vector<double> minima(nw, std::numeric_limits<double>::max());
     for (const auto &particle : particle_handler)
       {
@@ -48,7 +51,8 @@ namespace mpmcd
         sums[1] +=
           props[P::volume] *
           parameters.bodies[b].material->strain_energy_density(stress, F);
-        double          *body = &sums[2 + b * per];
+        sums[2] += props[P::volume];
+        double          *body = &sums[3 + b * per];
         const Point<dim> x    = particle.get_location();
         body[0] += m;
         for (unsigned int d = 0; d < dim; ++d)
@@ -61,11 +65,10 @@ namespace mpmcd
         body[3 + 2 * dim] += m * (x[0] * v[1] - x[1] * v[0]);
         for (unsigned int w = 0; w < nw; ++w)
           {
-            const auto      &wall  = parameters.walls[w];
-            const Point<dim> plane = wall.point + wall.velocity * time;
             minima[w] =
               std::min(minima[w],
-                       (particle.get_location() - plane) * wall.normal);
+                       (particle.get_location() - wall_states[w].point) *
+                         parameters.walls[w].normal);
           }
       }
     Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()),
@@ -100,35 +103,46 @@ namespace mpmcd
     statistics.add_value("kinetic_energy", sums[0]);
     statistics.add_value("strain_energy", sums[1]);
 
+    statistics.add_value("solid_volume", sums[2]);
+    if (!parameters.box_walls.empty())
+      {
+        const double       width = box_width(), height = box_height();
+        const unsigned int top = parameters.box_walls[3];
+        statistics.add_value("box_height", height);
+        statistics.add_value("vertical_strain",
+                             std::log(initial_box_height / height));
+        statistics.add_value("top_stress",
+                             -(wall_force(top) * parameters.walls[top].normal) /
+                               width);
+        statistics.add_value("packing_fraction", sums[2] / (width * height));
+        if (nb > 1)
+          statistics.add_value("overlap_area",
+                               total_overlap_area() / (width * height));
+      }
+    if (nb > 1)
+      {
+        unsigned int touches = 0;
+        for (const auto &list : touching_bodies())
+          touches += list.size();
+        statistics.add_value("coordination", double(touches) / nb);
+      }
+
     for (unsigned int w = 0; w < nw; ++w)
       {
-        const auto    &wall = parameters.walls[w];
-        Tensor<1, dim> force;
-        for (unsigned int c = 0; c < contacts.size(); ++c)
-          if (contacts[c].wall == w &&
-              contact_forces.size() == 2 * contacts.size())
-            {
-              // The step's force and the mean force of its start impulse.
-              double fn = contact_forces[2 * c], ft = contact_forces[2 * c + 1];
-              if (contact_impulses.size() == contact_forces.size())
-                {
-                  fn += contact_impulses[2 * c] / dt;
-                  ft += contact_impulses[2 * c + 1] / dt;
-                }
-              force -= fn * contacts[c].normal + ft * contacts[c].tangent;
-            }
-        const std::string prefix = "wall_" + wall.name + "_";
+        const auto          &wall   = parameters.walls[w];
+        const Tensor<1, dim> force  = wall_force(w);
+        const std::string    prefix = "wall_" + wall.name + "_";
         statistics.add_value(prefix + "fx", force[0]);
         statistics.add_value(prefix + "fy", force[1]);
         statistics.add_value(prefix + "position",
-                             (wall.velocity * wall.normal) * time);
+                             (wall_states[w].point - wall.point) * wall.normal);
         statistics.add_value(prefix + "min_distance", minima[w]);
       }
 
     if (per_body)
       for (unsigned int b = 0; b < nb; ++b)
         {
-          const double     *body   = &sums[2 + b * per];
+          const double     *body   = &sums[3 + b * per];
           const std::string prefix = "body_" + std::to_string(b) + "_";
           const double      m      = body[0];
           const double      cx = body[1] / m, cy = body[2] / m;
@@ -321,6 +335,8 @@ namespace mpmcd
         write_pvd(dir + "/outlines.pvd", outline_records);
         write_pvd(dir + "/contacts.pvd", contact_records);
       }
+    if (fields.size() > 1)
+      write_body_table();
     ++output_index;
   }
 
@@ -350,6 +366,188 @@ namespace mpmcd
          << "left ~" << std::setprecision(0) << remaining << " s  "
          << "Newton " << newton_iterations << "  sweeps " << contact_sweeps;
     pcout << line.str() << std::endl;
+  }
+
+
+
+  template <int dim>
+  std::vector<std::vector<unsigned int>>
+  Simulator<dim>::touching_bodies() const
+  {
+    std::vector<std::vector<unsigned int>> touching(fields.size());
+    const bool have_forces   = contact_forces.size() == 2 * contacts.size();
+    const bool have_impulses = contact_impulses.size() == 2 * contacts.size();
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      {
+        const ContactPoint<dim> &contact = contacts[c];
+        if (contact.body_b == numbers::invalid_unsigned_int)
+          continue;
+        const bool closed = (have_forces && contact_forces[2 * c] > 0) ||
+                            (have_impulses && contact_impulses[2 * c] > 0);
+        if (!closed)
+          continue;
+        touching[contact.body_a].push_back(contact.body_b);
+        touching[contact.body_b].push_back(contact.body_a);
+      }
+    for (auto &list : touching)
+      {
+        std::sort(list.begin(), list.end());
+        list.erase(std::unique(list.begin(), list.end()), list.end());
+      }
+    return touching;
+  }
+
+
+
+  template <int dim>
+  double
+  Simulator<dim>::total_overlap_area() const
+  {
+    std::vector<std::pair<unsigned int, unsigned int>> pairs;
+    for (const auto &contact : contacts)
+      if (contact.body_b != numbers::invalid_unsigned_int)
+        pairs.emplace_back(std::min(contact.body_a, contact.body_b),
+                           std::max(contact.body_a, contact.body_b));
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    // The outlines are the same on every rank: no communication.
+    double area = 0;
+    for (const auto &[a, b] : pairs)
+      area += overlap_area(outlines[a].markers(), outlines[b].markers());
+    return area;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::write_body_table()
+  {
+    using P               = PointProperty<dim>;
+    const unsigned int nb = fields.size();
+    // Per body: m, m x, m y, V, and the moments m x^2, m x y, m y^2.
+    constexpr unsigned int per = 7;
+    std::vector<double>    sums(nb * per, 0.);
+    for (const auto &particle : particle_handler)
+      {
+        const auto         props = particle.get_properties();
+        const unsigned int b     = static_cast<unsigned int>(props[P::body_id]);
+        const double       m     = props[P::mass];
+        const Point<dim>   x     = particle.get_location();
+        double *const      s     = &sums[b * per];
+        s[0] += m;
+        s[1] += m * x[0];
+        s[2] += m * x[1];
+        s[3] += props[P::volume];
+        s[4] += m * x[0] * x[0];
+        s[5] += m * x[0] * x[1];
+        s[6] += m * x[1] * x[1];
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()),
+                        mpi_communicator,
+                        ArrayView<double>(sums.data(), sums.size()));
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
+      return;
+
+    const auto         touching = touching_bodies();
+    std::ostringstream name;
+    name << parameters.output_directory << "/bodies-" << std::setw(5)
+         << std::setfill('0') << output_index << ".csv";
+    std::ofstream out(name.str());
+    out << "# time = " << std::setprecision(12) << time << "\n"
+        << "id,cx,cy,area,contacts,elongation\n";
+    out << std::setprecision(10);
+    for (unsigned int b = 0; b < nb; ++b)
+      {
+        const double *s  = &sums[b * per];
+        const double  m  = s[0];
+        const double  cx = s[1] / m, cy = s[2] / m;
+        // The points' inertia ellipse: elongation = a/b, its axes' ratio.
+        const double xx = s[4] / m - cx * cx, xy = s[5] / m - cx * cy,
+                     yy   = s[6] / m - cy * cy;
+        const double mean = (xx + yy) / 2;
+        const double radius =
+          std::sqrt(std::max(0., (xx - yy) * (xx - yy) / 4 + xy * xy));
+        const double lmin = mean - radius, lmax = mean + radius;
+        out << b << ',' << cx << ',' << cy << ',' << s[3] << ','
+            << touching[b].size() << ','
+            << (lmin > 0 ? std::sqrt(lmax / lmin) : 0.) << '\n';
+      }
+    AssertThrow(out.good(), ExcMessage("Cannot write '" + name.str() + "'."));
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::write_final_packing() const
+  {
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
+      return;
+    std::vector<PackedDisk> disks;
+    for (const auto &outline : outlines)
+      {
+        // The centroid of the outline polygon and the radius of its area.
+        const auto &p    = outline.markers();
+        double      area = 0, cx = 0, cy = 0;
+        for (unsigned int i = 0; i < p.size(); ++i)
+          {
+            const Point<dim> &a     = p[i];
+            const Point<dim> &b     = p[(i + 1) % p.size()];
+            const double      cross = a[0] * b[1] - b[0] * a[1];
+            area += cross / 2;
+            cx += (a[0] + b[0]) * cross / 6;
+            cy += (a[1] + b[1]) * cross / 6;
+          }
+        disks.push_back(
+          {Point<2>(cx / area, cy / area), std::sqrt(area / numbers::PI)});
+      }
+    // Rigid grains of a preparation may overlap a little (their contacts
+    // hold velocities, not positions): shrink the disks so that they at
+    // most touch each other and the walls, and say by how much.
+    double largest_cut = 0;
+    for (unsigned int w = 0; w < wall_states.size(); ++w)
+      for (auto &disk : disks)
+        {
+          Point<dim> c;
+          c[0] = disk.center[0];
+          c[1] = disk.center[1];
+          const double distance =
+            (c - wall_states[w].point) * parameters.walls[w].normal;
+          if (distance < disk.radius)
+            {
+              largest_cut = std::max(largest_cut, disk.radius - distance);
+              disk.radius = distance;
+            }
+        }
+    std::vector<double> cut(disks.size(), 0.);
+    for (unsigned int i = 0; i < disks.size(); ++i)
+      for (unsigned int j = i + 1; j < disks.size(); ++j)
+        {
+          const double overlap = disks[i].radius + disks[j].radius -
+                                 disks[i].center.distance(disks[j].center);
+          cut[i] = std::max(cut[i], overlap / 2);
+          cut[j] = std::max(cut[j], overlap / 2);
+        }
+    for (unsigned int i = 0; i < disks.size(); ++i)
+      {
+        disks[i].radius -= cut[i];
+        largest_cut = std::max(largest_cut, cut[i]);
+      }
+
+    std::ostringstream comment;
+    comment << "mpmcd packing: " << disks.size() << " disks at t = " << time
+            << " s, step " << step;
+    if (!parameters.box_walls.empty())
+      comment << "\nbox width " << std::setprecision(12) << box_width()
+              << " m, height " << box_height() << " m";
+    comment << "\nradii reduced by at most " << std::setprecision(3)
+            << largest_cut << " m so that no two disks and no disk and wall "
+            << "overlap";
+    write_packing(parameters.output_directory + "/" +
+                    parameters.packing_output_file,
+                  disks,
+                  comment.str());
   }
 
 

@@ -27,8 +27,8 @@ namespace mpmcd
 
     bool tangent_constant = true;
     for (const auto &body : parameters.bodies)
-      tangent_constant =
-        tangent_constant && body.material->tangent_is_constant();
+      tangent_constant = tangent_constant &&
+                         (body.rigid || body.material->tangent_is_constant());
 
     // Warm start from the previous step's forces.
     contact_forces.reinit(2 * contacts.size());
@@ -48,12 +48,24 @@ namespace mpmcd
     bool                        converged = false;
     for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)
       {
-        {
-          TimerOutput::Scope t(*timer, "3 assembly and factorisation");
-          assemble_residual();
-          if (k == 1 || !tangent_constant)
-            assemble_and_factorise_tangent();
-        }
+        try
+          {
+            TimerOutput::Scope t(*timer, "3 assembly and factorisation");
+            assemble_residual();
+            if (k == 1 || !tangent_constant)
+              assemble_and_factorise_tangent();
+          }
+        catch (const ExceptionBase &e)
+          {
+            AssertThrow(false,
+                        ExcMessage(
+                          "Numerical failure in step " +
+                          std::to_string(step + 1) +
+                          " (t = " + format_number(time) + " s to " +
+                          format_number(time + dt) + " s), Newton iteration " +
+                          std::to_string(k) + ": " + error_message(e) +
+                          "\nResidual history:\n" + monitor.history()));
+          }
         if (!contacts.empty() && (k == 1 || !tangent_constant))
           {
             TimerOutput::Scope t(*timer, "4 contact compliance");
@@ -161,7 +173,9 @@ namespace mpmcd
 
     for (const auto &particle : particle_handler)
       {
-        PointCache<dim>      &c     = cache[particle.get_local_index()];
+        PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
         const BodyField<dim> &field = fields[c.body];
         const auto            props = particle.get_properties();
 
@@ -204,6 +218,11 @@ namespace mpmcd
 
     for (unsigned int b = 0; b < n; ++b)
       {
+        if (is_rigid(b))
+          {
+            assemble_rigid_residual(b);
+            continue;
+          }
         BodyField<dim> &field = fields[b];
         for (unsigned int i = 0; i < field.residual.size(); ++i)
           {
@@ -225,8 +244,14 @@ namespace mpmcd
     using P                  = PointProperty<dim>;
     const unsigned int reach = parameters.shape_functions == "gimp" ? 2 : 1;
 
-    for (auto &field : fields)
+    for (unsigned int b = 0; b < fields.size(); ++b)
       {
+        BodyField<dim> &field = fields[b];
+        if (is_rigid(b))
+          {
+            field.factorised = true;
+            continue;
+          }
         DynamicSparsityPattern dsp;
         field.dofs.make_sparsity_pattern(grid, dsp, reach);
         field.matrix.reinit(field.dofs.locally_owned_dofs(),
@@ -239,8 +264,10 @@ namespace mpmcd
     std::vector<types::global_dof_index> indices;
     for (const auto &particle : particle_handler)
       {
-        const PointCache<dim> &c  = cache[particle.get_local_index()];
-        const unsigned int     nc = c.n_nodes;
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const unsigned int nc = c.n_nodes;
         local.reinit(nc * dim, nc * dim);
         indices.resize(nc * dim);
         BodyField<dim> &field = fields[c.body];
@@ -278,8 +305,11 @@ namespace mpmcd
         field.matrix.add(indices, local);
       }
 
-    for (auto &field : fields)
+    for (unsigned int b = 0; b < fields.size(); ++b)
       {
+        BodyField<dim> &field = fields[b];
+        if (is_rigid(b))
+          continue;
         for (const auto i : field.dofs.locally_owned_dofs())
           field.matrix.add(i, i, 4 / (dt * dt) * field.mass[i]);
         field.matrix.compress(VectorOperation::add);
@@ -322,6 +352,16 @@ namespace mpmcd
     x.reinit(f.size());
     if (f.size() == 0)
       return;
+    if (is_rigid(b))
+      {
+        // K = 4/dt^2 M on the three rigid coordinates.
+        Vector<double> q = rigid_resultant(b, f);
+        q[0] *= dt * dt / 4 / rigid_states[b].mass;
+        q[1] *= dt * dt / 4 / rigid_states[b].mass;
+        q[2] *= dt * dt / 4 / rigid_states[b].inertia;
+        rigid_to_nodes(b, q, x);
+        return;
+      }
 
     TrilinosWrappers::MPI::Vector rhs(owned, mpi_communicator);
     TrilinosWrappers::MPI::Vector solution(owned, mpi_communicator);

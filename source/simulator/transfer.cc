@@ -187,6 +187,7 @@ namespace mpmcd
             field.mass_gradient[i]  = base[3 * nd + i];
           }
       }
+    set_rigid_nodal_fields();
   }
 
 
@@ -249,13 +250,16 @@ namespace mpmcd
           a[i] = 4 / (dt * dt) * field.displacement[i] -
                  4 / dt * field.velocity[i] - field.acceleration[i];
       }
+    rigid_grid_to_particles();
 
     for (auto &particle : particle_handler)
       {
-        const PointCache<dim> &c     = cache[particle.get_local_index()];
-        const BodyField<dim>  &field = fields[c.body];
-        const Vector<double>  &an    = new_acceleration[c.body];
-        auto                   props = particle.get_properties();
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const BodyField<dim> &field = fields[c.body];
+        const Vector<double> &an    = new_acceleration[c.body];
+        auto                  props = particle.get_properties();
 
         Tensor<1, dim> a, dv, u, impulse;
         Tensor<2, dim> grad_u;
@@ -326,6 +330,8 @@ namespace mpmcd
     const double h = grid.cell_size();
     for (unsigned int b = 0; b < outlines.size(); ++b)
       {
+        if (is_rigid(b))
+          continue;
         const BodyField<dim>                        &field = fields[b];
         std::vector<std::pair<unsigned int, double>> weights;
         for (auto &marker : outlines[b].markers())

@@ -79,4 +79,17 @@ namespace mpmcd
           << ")" << (contact[k] ? "" : ", contact solve not converged") << "\n";
     return out.str();
   }
+  const std::vector<double> &
+  NewtonMonitor::c1_history() const
+  {
+    return c1;
+  }
+
+
+
+  const std::vector<double> &
+  NewtonMonitor::c2_history() const
+  {
+    return c2;
+  }
 } // namespace mpmcd

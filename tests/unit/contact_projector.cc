@@ -235,10 +235,11 @@ namespace
       for (unsigned int j = 0; j < 2 * n; ++j)
         A(i, j) = u(rng) / std::sqrt(2. * n);
     mpmcd::ContactProblem p;
-    p.compliance.reinit(2 * n, 2 * n);
-    A.mTmult(p.compliance, A);
+    FullMatrix<double>    G(2 * n, 2 * n);
+    A.mTmult(G, A);
     for (unsigned int i = 0; i < 2 * n; ++i)
-      p.compliance(i, i) += 0.05;
+      G(i, i) += 0.05;
+    p.compliance.copy_from(G);
     p.free_velocity.reinit(2 * n);
     p.lower_bound.resize(n);
     p.friction.resize(n);

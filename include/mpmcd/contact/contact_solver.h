@@ -4,11 +4,89 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <array>
+#include <map>
 #include <vector>
 
 namespace mpmcd
 {
   using namespace dealii;
+
+  /**
+   * The compliance G of the contact problem, stored by 2x2 blocks of pairs
+   * of contacts: two contacts couple only where they act on the same body,
+   * so that the storage and a Gauss-Seidel sweep cost what the couplings
+   * do, not the square of the number of contacts.
+   */
+  class ContactCompliance
+  {
+  public:
+    /**
+     * One column of blocks: for each coupled contact c2, the block
+     * G(2 c2 + r2, 2 c + r) stored at [2 r2 + r].
+     */
+    using Column = std::map<unsigned int, std::array<double, 4>>;
+
+    /**
+     * Make an empty (zero) m x n compliance; m = n = 2 n_contacts.
+     */
+    void
+    reinit(const unsigned int m, const unsigned int n);
+
+    /**
+     * Number of rows.
+     */
+    unsigned int
+    m() const;
+
+    /**
+     * Number of columns.
+     */
+    unsigned int
+    n() const;
+
+    /**
+     * Entry (i, j); zero where no block is stored.
+     */
+    double
+    operator()(const unsigned int i, const unsigned int j) const;
+
+    /**
+     * Writable entry (i, j); creates its block.
+     */
+    double &
+    operator()(const unsigned int i, const unsigned int j);
+
+    /**
+     * v += G f.
+     */
+    void
+    vmult_add(Vector<double> &v, const Vector<double> &f) const;
+
+    /**
+     * Set from a dense matrix (for tests), storing the nonzero blocks.
+     */
+    void
+    copy_from(const FullMatrix<double> &G);
+
+    /**
+     * The blocks of the column of contact @p c.
+     */
+    const Column &
+    column(const unsigned int c) const;
+
+    /**
+     * Number of stored blocks.
+     */
+    std::size_t
+    n_blocks() const;
+
+  private:
+    unsigned int        n_rows = 0;
+    std::vector<Column> columns;
+  };
+
+
 
   /**
    * The local relation of the contact problem of one Newton iteration, in
@@ -33,7 +111,7 @@ namespace mpmcd
      * the tangential columns of frictionless contacts are left zero (never
      * used).
      */
-    FullMatrix<double> compliance;
+    ContactCompliance compliance;
     /** Free relative velocities, 2 n_contacts. */
     Vector<double> free_velocity;
     /**

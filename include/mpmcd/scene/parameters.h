@@ -36,6 +36,12 @@ namespace mpmcd
     Tensor<1, dim> velocity;
     /** Coulomb friction coefficient between the wall and the bodies. */
     double friction;
+    /** "velocity" (prescribed) or "stress" (a servo holds a stress). */
+    std::string control = "velocity";
+    /** Compressive stress the servo holds [Pa] (force over box width). */
+    double target_stress = 0;
+    /** Largest speed of the servo along the normal [m/s]. */
+    double max_speed = 0;
   };
 
 
@@ -59,6 +65,8 @@ namespace mpmcd
     Point<dim> upper;
     /** Initial velocity. */
     Tensor<1, dim> velocity;
+    /** Initial angular velocity about the centre of mass (2D). */
+    double angular_velocity = 0;
     /** Mass density. */
     double density;
     /** Material points per cell and direction. */
@@ -73,6 +81,8 @@ namespace mpmcd
      * turned when parsed.
      */
     double rotation = 0;
+    /** Whether the body moves as a rigid body (3 degrees of freedom). */
+    bool rigid = false;
 
     /**
      * The body's initial shape.
@@ -170,6 +180,23 @@ namespace mpmcd
     std::vector<BodyParameters<dim>> bodies;
     /** The walls. */
     std::vector<WallParameters<dim>> walls;
+
+    /**
+     * The box of a packing: the indices in #walls of its left, right,
+     * bottom and top walls (empty: no box statistics).
+     */
+    std::vector<unsigned int> box_walls;
+
+    /** "none", "file" or "random": where packing bodies come from. */
+    std::string packing_source;
+    /** The packing file ('Packing/File'). */
+    std::string packing_file;
+    /** The file in the output directory the final packing is written to. */
+    std::string packing_output_file;
+    /** Index of the wall placed on top of the packing, or invalid. */
+    unsigned int packing_top_wall;
+    /** Number of bodies given one by one in 'Bodies'. */
+    unsigned int n_listed_bodies;
 
     /** Output directory. */
     std::string output_directory;

@@ -54,6 +54,18 @@ namespace mpmcd
     last_c2() const;
 
     /**
+     * C1 of every iteration so far.
+     */
+    const std::vector<double> &
+    c1_history() const;
+
+    /**
+     * C2 of every iteration so far.
+     */
+    const std::vector<double> &
+    c2_history() const;
+
+    /**
      * The history, one line per iteration.
      */
     std::string
