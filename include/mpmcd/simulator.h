@@ -433,6 +433,21 @@ namespace mpmcd
     assemble_residual();
 
     /**
+     * The smallest det(I + grad u) over the material points of all
+     * deformable bodies at the current iterate u, over all ranks: at or
+     * below zero the iterate inverts a point.
+     */
+    double
+    smallest_step_jacobian() const;
+
+    /**
+     * The largest displacement of a material point of a deformable body at
+     * the current iterate, over all ranks (infinity if one is not finite).
+     */
+    double
+    largest_point_displacement() const;
+
+    /**
      * The tangent of every body, and its factorisation.
      */
     void
@@ -566,6 +581,13 @@ namespace mpmcd
      */
     void
     grid_to_particles();
+
+    /**
+     * Move the outlines whose markers are attached to material points
+     * ('Contact/Outline motion = points') to x_p + F_p d, and refine them.
+     */
+    void
+    move_anchored_outlines();
     /** @} */
 
     // ---------------------------------------------------------------------
@@ -687,6 +709,8 @@ namespace mpmcd
     unsigned int                                step;
     unsigned int                                newton_iterations;
     unsigned int                                contact_sweeps;
+    /** Halvings of Newton increments that inverted a point, this step. */
+    unsigned int                                newton_halvings;
     unsigned int                                output_index;
     NewtonMonitor                               monitor;
     Statistics                                  statistics;

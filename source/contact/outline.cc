@@ -3,6 +3,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <cmath>
+#include <limits>
 
 namespace mpmcd
 {
@@ -11,6 +12,8 @@ namespace mpmcd
   Outline<dim>::reinit(const std::vector<Point<dim>> &p)
   {
     points = p;
+    anchor_ids.clear();
+    anchor_offsets.clear();
   }
 
 
@@ -48,19 +51,80 @@ namespace mpmcd
   {
     if (points.size() < 2)
       return;
-    std::vector<Point<dim>> refined;
+    const bool                         anchored = has_anchors();
+    std::vector<Point<dim>>            refined;
+    std::vector<types::particle_index> refined_ids;
+    std::vector<Tensor<1, dim>>        refined_offsets;
     refined.reserve(points.size());
+    Tensor<1, dim> unset;
+    for (unsigned int d = 0; d < dim; ++d)
+      unset[d] = std::numeric_limits<double>::quiet_NaN();
     for (unsigned int i = 0; i < points.size(); ++i)
       {
-        const Point<dim> &a = points[i];
-        const Point<dim> &b = points[(i + 1) % points.size()];
+        const unsigned int j = (i + 1) % points.size();
+        const Point<dim>  &a = points[i];
+        const Point<dim>  &b = points[j];
         refined.push_back(a);
+        if (anchored)
+          {
+            refined_ids.push_back(anchor_ids[i]);
+            refined_offsets.push_back(anchor_offsets[i]);
+          }
         const unsigned int n =
           static_cast<unsigned int>(std::ceil(a.distance(b) / max_spacing));
         for (unsigned int k = 1; k < n; ++k)
-          refined.push_back(a + (b - a) * (double(k) / n));
+          {
+            refined.push_back(a + (b - a) * (double(k) / n));
+            if (anchored)
+              {
+                refined_ids.push_back(anchor_ids[2 * k < n ? i : j]);
+                refined_offsets.push_back(unset);
+              }
+          }
       }
     points.swap(refined);
+    anchor_ids.swap(refined_ids);
+    anchor_offsets.swap(refined_offsets);
+  }
+
+
+
+  template <int dim>
+  void
+  Outline<dim>::set_anchors(const std::vector<types::particle_index> &ids,
+                            const std::vector<Tensor<1, dim>>         &offsets)
+  {
+    AssertDimension(ids.size(), points.size());
+    AssertDimension(offsets.size(), points.size());
+    anchor_ids     = ids;
+    anchor_offsets = offsets;
+  }
+
+
+
+  template <int dim>
+  bool
+  Outline<dim>::has_anchors() const
+  {
+    return !anchor_ids.empty() && anchor_ids.size() == points.size();
+  }
+
+
+
+  template <int dim>
+  const std::vector<types::particle_index> &
+  Outline<dim>::anchors() const
+  {
+    return anchor_ids;
+  }
+
+
+
+  template <int dim>
+  std::vector<Tensor<1, dim>> &
+  Outline<dim>::offsets()
+  {
+    return anchor_offsets;
   }
 
 

@@ -337,6 +337,17 @@ namespace mpmcd
         "sizes; where an outline stretches, markers are inserted to keep the "
         "spacing below twice this. Must be positive.");
       prm.declare_entry(
+        "Outline motion",
+        "nodes",
+        Patterns::Selection("nodes|points"),
+        "How the outline markers move: 'nodes', by their body's nodal "
+        "displacement interpolated at the marker (Q1 over the nodes of its "
+        "cell where the body has mass); 'points', each attached to the "
+        "body's material point nearest to it at the start, at x_p + F_p d "
+        "(d its initial offset), so that the outline is the boundary of the "
+        "points' deformed domains and does not feel nodes of small mass "
+        "(large compressions, doc/step-3).");
+      prm.declare_entry(
         "Wall contacts",
         "grid lines",
         Patterns::Selection("grid lines|outline"),
@@ -493,7 +504,7 @@ namespace mpmcd
                         "",
                         Patterns::Anything(),
                         "The packing file (Source = file); a relative path "
-                        "is taken from the directory the program runs in.");
+                        "is taken from the directory of the parameter file.");
       prm.declare_entry("Number of disks",
                         "30",
                         Patterns::Integer(1),
@@ -643,6 +654,7 @@ namespace mpmcd
     body_friction        = prm.get_double("Friction coefficient");
     wall_contacts        = prm.get("Wall contacts");
     outline_spacing      = prm.get_double("Outline spacing");
+    outline_motion       = prm.get("Outline motion");
     wall_points_per_cell = prm.get_integer("Wall points per cell");
     prm.leave_subsection();
     require(outline_spacing > 0,
@@ -746,6 +758,8 @@ namespace mpmcd
         require(!packing_file.empty(),
                 "Parameter 'Packing/File' must name a file when "
                 "'Packing/Source' = file.");
+        if (!packing_file.empty() && packing_file[0] != '/')
+          packing_file = input_directory + "/" + packing_file;
         try
           {
             disks = read_packing(packing_file);
@@ -980,6 +994,10 @@ namespace mpmcd
     prm.parse_input(filename, "", false);
     for (const auto &o : overrides)
       set_parameter(prm, o.first, o.second);
+    parameters.input_directory =
+      std::filesystem::path(filename).parent_path().string();
+    if (parameters.input_directory.empty())
+      parameters.input_directory = ".";
     parameters.parse_parameters(prm);
   }
 

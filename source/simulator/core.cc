@@ -37,6 +37,7 @@ namespace mpmcd
     , step(0)
     , newton_iterations(0)
     , contact_sweeps(0)
+    , newton_halvings(0)
     , output_index(0)
   {
     validate_scene();
@@ -158,6 +159,26 @@ namespace mpmcd
             properties.push_back(prop);
           }
         outlines[b].reinit(shape->outline(parameters.outline_spacing * h));
+        if (parameters.outline_motion == "points" && !body.rigid &&
+            !seeds.empty())
+          {
+            // Every rank has every seed: the nearest one needs no
+            // communication. The ids are the indices in 'positions'.
+            const std::size_t first = positions.size() - seeds.size();
+            std::vector<types::particle_index> ids;
+            std::vector<Tensor<1, dim>>        offsets;
+            for (const auto &marker : outlines[b].markers())
+              {
+                std::size_t best = first;
+                for (std::size_t i = first; i < positions.size(); ++i)
+                  if (positions[i].distance_square(marker) <
+                      positions[best].distance_square(marker))
+                    best = i;
+                ids.push_back(best);
+                offsets.push_back(marker - positions[best]);
+              }
+            outlines[b].set_anchors(ids, offsets);
+          }
       }
 
     // Every rank seeds every body the same way and inserts the points that
@@ -270,10 +291,22 @@ namespace mpmcd
           find_contacts();
         }
         solve_time_step();
-        {
-          TimerOutput::Scope t(*timer, "5 transfer to points");
-          grid_to_particles();
-        }
+        try
+          {
+            TimerOutput::Scope t(*timer, "5 transfer to points");
+            grid_to_particles();
+          }
+        catch (const ExceptionBase &e)
+          {
+            const std::string what = error_message(e);
+            AssertThrow(false,
+                        ExcMessage(what.rfind("Numerical failure", 0) == 0 ?
+                                     what :
+                                     "Numerical failure in step " +
+                                       std::to_string(step + 1) + " (t = " +
+                                       format_number(time + dt) +
+                                       " s), moving the points: " + what));
+          }
         time += dt;
         ++step;
         move_walls();

@@ -42,12 +42,43 @@ namespace mpmcd
           }
       }
 
+    newton_halvings = 0;
     monitor.reset(parameters.displacement_tolerance,
                   parameters.energy_tolerance);
     std::vector<Vector<double>> free_increment(nb), increment(nb);
     bool                        converged = false;
     for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)
       {
+        // A full Newton increment of a finite-strain body can invert a
+        // point far from the solution; then it is halved (a backtracking
+        // line search on det(I + grad u) > 0), at most 10 times.
+        if (k > 1 && !tangent_constant)
+          {
+            double       J     = smallest_step_jacobian();
+            double       alpha = 1;
+            unsigned int n_halvings = 0;
+            for (; !(J > 0) && n_halvings < 10; ++n_halvings)
+              {
+                alpha *= 0.5;
+                for (unsigned int b = 0; b < nb; ++b)
+                  fields[b].displacement.add(-alpha, increment[b]);
+                J = smallest_step_jacobian();
+              }
+            newton_halvings += n_halvings;
+            AssertThrow(J > 0,
+                        ExcMessage(
+                          "Numerical failure in step " +
+                          std::to_string(step + 1) +
+                          " (t = " + format_number(time) + " s to " +
+                          format_number(time + dt) + " s), Newton iteration " +
+                          std::to_string(k) +
+                          ": the increment inverts a material point even "
+                          "when cut to 1/1024 (smallest det(I + grad u) = " +
+                          format_number(J) +
+                          "). Reduce 'Time/Time step' or refine "
+                          "'Grid/Cell size'.\nResidual history:\n" +
+                          monitor.history()));
+          }
         try
           {
             TimerOutput::Scope t(*timer, "3 assembly and factorisation");
@@ -127,6 +158,24 @@ namespace mpmcd
             }
         }
         newton_iterations = k;
+        // A material point moves by less than a cell in a step; an iterate
+        // beyond that is a failed solve, not a state to converge to. (Nodes
+        // of tiny mass may move further: the points do not feel them.)
+        const double largest = largest_point_displacement();
+        AssertThrow(std::isfinite(largest) && largest < grid.cell_size(),
+                    ExcMessage(
+                      "Numerical failure in step " + std::to_string(step + 1) +
+                      " (t = " + format_number(time) + " s to " +
+                      format_number(time + dt) + " s), Newton iteration " +
+                      std::to_string(k) + ": a nodal displacement of " +
+                      format_number(largest) +
+                      " m of a material point exceeds the cell size in one "
+                      "step" +
+                      (contact_converged ? "" :
+                                           " (the contact solve did not "
+                                           "converge)") +
+                      ". Reduce 'Time/Time step'.\nResidual history:\n" +
+                      monitor.history()));
         if (monitor.add_iteration(std::sqrt(norm_square),
                                   std::sqrt(u_square),
                                   energy,
@@ -156,6 +205,57 @@ namespace mpmcd
       if (contact_forces[2 * c] > 0)
         previous_forces[contacts[c].key] = {contact_forces[2 * c],
                                             contact_forces[2 * c + 1]};
+  }
+
+
+
+  template <int dim>
+  double
+  Simulator<dim>::largest_point_displacement() const
+  {
+    double largest = 0;
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const BodyField<dim> &field = fields[c.body];
+        Tensor<1, dim>        u;
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          for (unsigned int d = 0; d < dim; ++d)
+            u[d] += c.values[v] * field.displacement[c.nodes[v] * dim + d];
+        const double norm = u.norm();
+        largest = std::isfinite(norm) ? std::max(largest, norm) :
+                                        std::numeric_limits<double>::infinity();
+      }
+    return Utilities::MPI::max(largest, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  double
+  Simulator<dim>::smallest_step_jacobian() const
+  {
+    double J = std::numeric_limits<double>::max();
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const BodyField<dim> &field = fields[c.body];
+        Tensor<2, dim>        F     = unit_symmetric_tensor<dim>();
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double u = field.displacement[c.nodes[v] * dim + d];
+              for (unsigned int e = 0; e < dim; ++e)
+                F[d][e] += u * c.gradients[v][e];
+            }
+        const double det = determinant(F);
+        J                = std::isfinite(det) ? std::min(J, det) : -1;
+      }
+    return Utilities::MPI::min(J, mpi_communicator);
   }
 
 
@@ -198,6 +298,17 @@ namespace mpmcd
             state.old_deformation_gradient[d][e] =
               props[P::deformation_gradient + d * dim + e];
         c.displacement_gradient = grad_u;
+        const double J_step = determinant(unit_symmetric_tensor<dim>() + grad_u);
+        AssertThrow(J_step > 0 && std::isfinite(J_step),
+                    ExcMessage("a material point of body " +
+                               std::to_string(c.body) + " at " +
+                               format_number(particle.get_location()[0]) +
+                               ", " +
+                               format_number(particle.get_location()[1]) +
+                               " is inverted by the trial displacement "
+                               "(det(I + grad u) = " + format_number(J_step) +
+                               "). Reduce 'Time/Time step' or refine 'Grid/"
+                               "Cell size'."));
         const Tensor<2, dim> P_step =
           parameters.bodies[c.body].material->step_stress(state);
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <map>
+
 namespace mpmcd
 {
   namespace
@@ -328,9 +330,10 @@ namespace mpmcd
 
     // Move the outlines with the displacement of their bodies.
     const double h = grid.cell_size();
+    move_anchored_outlines();
     for (unsigned int b = 0; b < outlines.size(); ++b)
       {
-        if (is_rigid(b))
+        if (is_rigid(b) || outlines[b].has_anchors())
           continue;
         const BodyField<dim>                        &field = fields[b];
         std::vector<std::pair<unsigned int, double>> weights;
@@ -354,6 +357,77 @@ namespace mpmcd
           field.velocity[i] =
             2 / dt * field.displacement[i] - field.velocity[i];
         field.acceleration = new_acceleration[b];
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::move_anchored_outlines()
+  {
+    using P = PointProperty<dim>;
+    // Slots of the anchor points, the same on every rank.
+    std::map<types::particle_index, unsigned int> slot;
+    for (const auto &outline : outlines)
+      if (outline.has_anchors())
+        for (const auto id : outline.anchors())
+          slot.emplace(id, 0);
+    if (slot.empty())
+      return;
+    unsigned int n = 0;
+    for (auto &entry : slot)
+      entry.second = n++;
+
+    // Location and deformation gradient of each anchor, from its owner.
+    constexpr unsigned int width = dim + dim * dim;
+    std::vector<double>    local(n * width, 0.), state(n * width, 0.);
+    for (const auto &particle : particle_handler)
+      {
+        const auto it = slot.find(particle.get_id());
+        if (it == slot.end())
+          continue;
+        const auto   props = particle.get_properties();
+        double      *s     = &local[it->second * width];
+        for (unsigned int d = 0; d < dim; ++d)
+          s[d] = particle.get_location()[d];
+        for (unsigned int k = 0; k < dim * dim; ++k)
+          s[dim + k] = props[P::deformation_gradient + k];
+      }
+    Utilities::MPI::sum(ArrayView<const double>(local.data(), local.size()),
+                        mpi_communicator,
+                        ArrayView<double>(state.data(), state.size()));
+    const auto anchor = [&](const types::particle_index id,
+                            Point<dim>                 &x,
+                            Tensor<2, dim>             &F) {
+      const double *s = &state[slot.at(id) * width];
+      for (unsigned int d = 0; d < dim; ++d)
+        x[d] = s[d];
+      for (unsigned int d = 0; d < dim; ++d)
+        for (unsigned int e = 0; e < dim; ++e)
+          F[d][e] = s[dim + d * dim + e];
+    };
+
+    const double h = grid.cell_size();
+    for (auto &outline : outlines)
+      {
+        if (!outline.has_anchors())
+          continue;
+        Point<dim>     x;
+        Tensor<2, dim> F;
+        for (unsigned int i = 0; i < outline.n_markers(); ++i)
+          {
+            anchor(outline.anchors()[i], x, F);
+            outline.markers()[i] = x + F * outline.offsets()[i];
+          }
+        outline.refine(2 * parameters.outline_spacing * h);
+        // Inserted markers: their offset in the anchor's initial frame.
+        for (unsigned int i = 0; i < outline.n_markers(); ++i)
+          if (!std::isfinite(outline.offsets()[i][0]))
+            {
+              anchor(outline.anchors()[i], x, F);
+              outline.offsets()[i] = invert(F) * (outline.markers()[i] - x);
+            }
       }
   }
 

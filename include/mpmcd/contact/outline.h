@@ -3,6 +3,9 @@
 
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/base/types.h>
+
+#include <deal.II/particles/property_pool.h>
 
 #include <limits>
 #include <vector>
@@ -54,6 +57,36 @@ namespace mpmcd
     refine(const double max_spacing);
 
     /**
+     * Attach marker i to the material point with id @p anchors[i], at the
+     * offset @p offsets[i] in that point's initial configuration: the
+     * marker sits at x_p + F_p offset (Contact/Outline motion = points).
+     * refine() gives an inserted marker the anchor of the nearer end of its
+     * segment and a NaN offset, for the owner to set.
+     */
+    void
+    set_anchors(const std::vector<types::particle_index> &anchors,
+                const std::vector<Tensor<1, dim>>         &offsets);
+
+    /**
+     * Whether the markers are attached to material points.
+     */
+    bool
+    has_anchors() const;
+
+    /**
+     * The material point each marker is attached to.
+     */
+    const std::vector<types::particle_index> &
+    anchors() const;
+
+    /**
+     * Each marker's offset from its material point, in the point's initial
+     * configuration (NaN for a marker inserted by refine()).
+     */
+    std::vector<Tensor<1, dim>> &
+    offsets();
+
+    /**
      * The signed distance t along the unit direction @p direction from
      * @p origin to the nearest crossing of the outline, i.e. the crossing
      * origin + t direction with the smallest |t|; infinity if the line
@@ -71,6 +104,10 @@ namespace mpmcd
 
   private:
     std::vector<Point<dim>> points;
+    /** See set_anchors(); empty if the markers are not attached. */
+    std::vector<types::particle_index> anchor_ids;
+    /** See set_anchors(). */
+    std::vector<Tensor<1, dim>> anchor_offsets;
   };
 } // namespace mpmcd
 

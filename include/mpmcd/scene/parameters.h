@@ -154,6 +154,8 @@ namespace mpmcd
     unsigned int wall_points_per_cell;
     /** Initial spacing of the outline markers, in cell sizes. */
     double outline_spacing;
+    /** "nodes" or "points": how the outline markers move. */
+    std::string outline_motion;
     /** "grid lines" or "outline": where wall contacts sit. */
     std::string wall_contacts;
     /** Coulomb coefficient between two bodies. */
@@ -189,6 +191,11 @@ namespace mpmcd
 
     /** "none", "file" or "random": where packing bodies come from. */
     std::string packing_source;
+    /**
+     * The directory of the parameter file: relative file names in it are
+     * taken from there.
+     */
+    std::string input_directory = ".";
     /** The packing file ('Packing/File'). */
     std::string packing_file;
     /** The file in the output directory the final packing is written to. */
