@@ -422,6 +422,15 @@ namespace mpmcd
      * Newton iterations with the contact problem; throws with the residual
      * history if they do not converge.
      */
+    /**
+     * One step of size @p step_size: transfer to the grid, contact
+     * detection, the Newton solve, transfer to the points, walls. A step
+     * whose solve fails is redone as two of half the size, at most
+     * 'Time/Max step halvings' deep (@p level counts the halvings so far).
+     */
+    void
+    advance(const double step_size, const unsigned int level);
+
     void
     solve_time_step();
 
@@ -711,6 +720,8 @@ namespace mpmcd
     unsigned int                                contact_sweeps;
     /** Halvings of Newton increments that inverted a point, this step. */
     unsigned int                                newton_halvings;
+    /** Steps of reduced size that made up the last step (1: none). */
+    unsigned int                                n_substeps;
     unsigned int                                output_index;
     NewtonMonitor                               monitor;
     Statistics                                  statistics;

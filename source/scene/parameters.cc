@@ -217,6 +217,15 @@ namespace mpmcd
                         "Time step dt [s]; must be positive. The scheme is "
                         "implicit (trapezoidal rule), so dt may exceed the "
                         "elastic limit h/c.");
+      prm.declare_entry(
+        "Max step halvings",
+        "0",
+        Patterns::Integer(0, 20),
+        "A step whose solve fails numerically (Newton does not converge, "
+        "an increment inverts a point or moves one by more than a cell) is "
+        "redone as two steps of half the size, recursively up to this many "
+        "times (column 'substeps' of statistics.csv); 0: the run stops at "
+        "the first failure with its message.");
     }
     prm.leave_subsection();
 
@@ -615,6 +624,7 @@ namespace mpmcd
     prm.enter_subsection("Time");
     end_time                         = prm.get_double("End time");
     time_step                        = prm.get_double("Time step");
+    max_step_halvings                = prm.get_integer("Max step halvings");
     const std::string time_step_text = prm.get("Time step");
     prm.leave_subsection();
     require(time_step > 0,

@@ -38,6 +38,7 @@ namespace mpmcd
     , newton_iterations(0)
     , contact_sweeps(0)
     , newton_halvings(0)
+    , n_substeps(0)
     , output_index(0)
   {
     validate_scene();
@@ -263,6 +264,59 @@ namespace mpmcd
 
   template <int dim>
   void
+  Simulator<dim>::advance(const double step_size, const unsigned int level)
+  {
+    dt                           = step_size;
+    const auto saved_rigid_states = rigid_states;
+    try
+      {
+        {
+          TimerOutput::Scope t(*timer, "1 transfer to grid");
+          setup_body_dofs();
+          compute_point_cache();
+          particles_to_grid();
+        }
+        {
+          TimerOutput::Scope t(*timer, "2 contact detection");
+          find_contacts();
+        }
+        solve_time_step();
+      }
+    catch (const ExceptionBase &e)
+      {
+        // Nothing of the points has changed yet: redo the step in halves.
+        if (level >= parameters.max_step_halvings)
+          throw;
+        rigid_states = saved_rigid_states;
+        advance(step_size / 2, level + 1);
+        advance(step_size / 2, level + 1);
+        return;
+      }
+    try
+      {
+        TimerOutput::Scope t(*timer, "5 transfer to points");
+        grid_to_particles();
+      }
+    catch (const ExceptionBase &e)
+      {
+        const std::string what = error_message(e);
+        AssertThrow(false,
+                    ExcMessage(what.rfind("Numerical failure", 0) == 0 ?
+                                 what :
+                                 "Numerical failure in step " +
+                                   std::to_string(step + 1) + " (t = " +
+                                   format_number(time + dt) +
+                                   " s), moving the points: " + what));
+      }
+    time += dt;
+    move_walls();
+    ++n_substeps;
+  }
+
+
+
+  template <int dim>
+  void
   Simulator<dim>::run_steps(const unsigned int n_steps)
   {
     start_wall_time = last_progress = std::chrono::steady_clock::now();
@@ -280,36 +334,9 @@ namespace mpmcd
     const unsigned int last_step = step + n_steps;
     while (step < last_step)
       {
-        {
-          TimerOutput::Scope t(*timer, "1 transfer to grid");
-          setup_body_dofs();
-          compute_point_cache();
-          particles_to_grid();
-        }
-        {
-          TimerOutput::Scope t(*timer, "2 contact detection");
-          find_contacts();
-        }
-        solve_time_step();
-        try
-          {
-            TimerOutput::Scope t(*timer, "5 transfer to points");
-            grid_to_particles();
-          }
-        catch (const ExceptionBase &e)
-          {
-            const std::string what = error_message(e);
-            AssertThrow(false,
-                        ExcMessage(what.rfind("Numerical failure", 0) == 0 ?
-                                     what :
-                                     "Numerical failure in step " +
-                                       std::to_string(step + 1) + " (t = " +
-                                       format_number(time + dt) +
-                                       " s), moving the points: " + what));
-          }
-        time += dt;
+        n_substeps = 0;
+        advance(parameters.time_step, 0);
         ++step;
-        move_walls();
         {
           TimerOutput::Scope t(*timer, "6 output");
           record_statistics();

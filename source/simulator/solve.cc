@@ -52,6 +52,14 @@ namespace mpmcd
         // A full Newton increment of a finite-strain body can invert a
         // point far from the solution; then it is halved (a backtracking
         // line search on det(I + grad u) > 0), at most 10 times.
+        if (k == 1 && !tangent_constant)
+          AssertThrow(smallest_step_jacobian() > 0,
+                      ExcMessage("Numerical failure in step " +
+                                 std::to_string(step + 1) + " (t = " +
+                                 format_number(time) + " s to " +
+                                 format_number(time + dt) +
+                                 " s): the predicted displacement inverts a "
+                                 "material point. Reduce 'Time/Time step'."));
         if (k > 1 && !tangent_constant)
           {
             double       J     = smallest_step_jacobian();
@@ -198,6 +206,14 @@ namespace mpmcd
                   "Reduce 'Time/Time step', loosen 'Solver/Displacement "
                   "tolerance' or 'Solver/Energy tolerance', or allow more "
                   "iterations."));
+
+    AssertThrow(tangent_constant || smallest_step_jacobian() > 0,
+                ExcMessage("Numerical failure in step " +
+                           std::to_string(step + 1) + " (t = " +
+                           format_number(time) + " s to " +
+                           format_number(time + dt) +
+                           " s): the converged displacement inverts a "
+                           "material point. Reduce 'Time/Time step'."));
 
     // Keep the forces for the next step's warm start.
     previous_forces.clear();

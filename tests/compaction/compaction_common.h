@@ -66,11 +66,14 @@ namespace mpmcd_tests
 
   /**
    * Run the five-disk compaction with friction coefficient @p mu (grains
-   * and walls) at cell size @p h, check what holds at any resolution, and
-   * return the overlap measures.
+   * and walls) at cell size @p h, the outlines moved by
+   * @p outline_motion ('Contact/Outline motion'), check what holds at any
+   * resolution, and return the overlap measures.
    */
   inline CompactionResult
-  run_short_compaction(const double mu, const double h = 1e-4)
+  run_short_compaction(const double       mu,
+                       const double       h              = 1e-4,
+                       const std::string &outline_motion = "points")
   {
     if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
       {
@@ -99,6 +102,7 @@ subsection Solver
   set Energy tolerance       = 1e-6
 end
 subsection Contact
+  set Outline motion       = )" + outline_motion + R"(
   set Tolerance            = 1e-6
   set Max sweeps           = 100000
   set Friction coefficient = )" + mu_s + R"(
@@ -207,7 +211,8 @@ end
     std::cerr << "deepest marker inside another body: " << depth / h << " h"
               << std::endl;
     std::ostringstream what;
-    what << "mu = " << mu << ", h = " << h;
+    what << "mu = " << mu << ", h = " << h << ", outlines moved by "
+         << outline_motion;
     deallog << what.str() << std::endl;
     deallog << "steps = " << n - 1 << std::endl;
     deallog << "final vertical strain = " << std::setprecision(2) << eps

@@ -121,6 +121,8 @@ namespace mpmcd
     double end_time;
     /** Time step. */
     double time_step;
+    /** Halvings of a failed step before the run stops. */
+    unsigned int max_step_halvings;
 
     /** Cell size h. */
     double cell_size;
