@@ -47,6 +47,7 @@ namespace mpmcd
                   parameters.energy_tolerance);
     std::vector<Vector<double>> free_increment(nb), increment(nb);
     bool                        converged = false;
+    unsigned int                n_unconverged_contact_solves = 0;
     for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)
       {
         // A full Newton increment of a finite-strain body can invert a
@@ -140,6 +141,21 @@ namespace mpmcd
                              parameters.max_contact_sweeps);
             contact_sweeps += result.sweeps;
             contact_converged = result.converged;
+            // With step halving allowed, three contact solves in a row that
+            // do not converge fail the step at once: a smaller step is
+            // cheaper than the remaining Newton iterations.
+            n_unconverged_contact_solves =
+              contact_converged ? 0 : n_unconverged_contact_solves + 1;
+            AssertThrow(parameters.max_step_halvings == 0 ||
+                          n_unconverged_contact_solves < 3,
+                        ExcMessage(
+                          "Numerical failure in step " +
+                          std::to_string(step + 1) + " (t = " +
+                          format_number(time) + " s to " +
+                          format_number(time + dt) + " s), Newton iteration " +
+                          std::to_string(k) +
+                          ": the contact solve did not converge in three "
+                          "iterations in a row ('Contact/Max sweeps')."));
             for (unsigned int b = 0; b < nb; ++b)
               contact_nodal_forces(b, contact_forces, fields[b].contact_force);
           }
