@@ -37,9 +37,13 @@ namespace mpmcd
       {
         WallState<dim>            &state = wall_states[w];
         const WallParameters<dim> &wall  = parameters.walls[w];
-        state.point += dt * state.velocity;
         if (wall.control != "stress")
-          continue;
+          {
+            // Not accumulated step by step: the position stays exact.
+            state.point = wall.point + time * wall.velocity;
+            continue;
+          }
+        state.point += dt * state.velocity;
         // Compressive stress: the bodies push the wall against its normal.
         const double stress = -(wall_force(w) * wall.normal) / box_width();
         const double speed =
