@@ -137,7 +137,10 @@ namespace mpmcd
         statistics.add_value(prefix + "fx", force[0]);
         statistics.add_value(prefix + "fy", force[1]);
         statistics.add_value(prefix + "position",
-                             (wall_states[w].point - wall.point) * wall.normal);
+                             wall.control == "stress" ?
+                               (wall_states[w].point - wall.point) *
+                                 wall.normal :
+                               (wall.velocity * wall.normal) * time);
         statistics.add_value(prefix + "min_distance", minima[w]);
       }
 
