@@ -10,9 +10,11 @@
 # Each run goes into <run-directory>/mu<mu>/: the run's own output
 # (statistics.csv, ParaView files, bodies-NNNNN.csv, parameters.prm), its
 # log mpmcd.log and its wall-clock seconds in wall_seconds. A run that has
-# its wall_seconds is not repeated. The two runs take about 4 minutes each
-# on one core of this 2-core machine; they run one after the other. This
-# script does not build mpmcd: scripts/run does.
+# its wall_seconds is not repeated (a failed run also gets one, and the
+# figures are drawn from what it wrote). The frictionless run takes about
+# 4 minutes on one core; the run with mu = 0.5 about half an hour (its last
+# steps are halved, and it stops at step 395). They run one after the
+# other. This script does not build mpmcd: scripts/run does.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 top="$(cd "$here/../.." && pwd)"
@@ -45,9 +47,10 @@ for mu in 0 0.5; do
       > "$dir/mpmcd.log" 2>&1 || status=$?
     end=$(date +%s.%N)
     if [ "$status" -ne 0 ]; then
-      echo "make_figures.sh: mpmcd failed ($status), see $dir/mpmcd.log" >&2
-      tail -n 20 "$dir/mpmcd.log" >&2
-      exit 1
+      # The figures show what the run wrote up to its failure.
+      echo "make_figures.sh: warning: mpmcd stopped with status $status," \
+        "see $dir/mpmcd.log" >&2
+      tail -n 3 "$dir/mpmcd.log" | cut -c1-300 >&2
     fi
     "$python" -c "print('%.1f' % ($end - $start))" > "$dir/wall_seconds"
     echo "  $(cat "$dir/wall_seconds") s"
