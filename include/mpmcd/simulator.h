@@ -713,13 +713,13 @@ namespace mpmcd
              std::pair<double, double>>
       previous_forces;
 
-    double                                      time;
-    double                                      dt;
-    unsigned int                                step;
-    unsigned int                                newton_iterations;
-    unsigned int                                contact_sweeps;
+    double       time;
+    double       dt;
+    unsigned int step;
+    unsigned int newton_iterations;
+    unsigned int contact_sweeps;
     /** Halvings of Newton increments that inverted a point, this step. */
-    unsigned int                                newton_halvings;
+    unsigned int newton_halvings;
     /** Steps of reduced size that made up the last step (1: none). */
     unsigned int                                n_substeps;
     unsigned int                                output_index;

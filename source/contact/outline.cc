@@ -92,7 +92,7 @@ namespace mpmcd
   template <int dim>
   void
   Outline<dim>::set_anchors(const std::vector<types::particle_index> &ids,
-                            const std::vector<Tensor<1, dim>>         &offsets)
+                            const std::vector<Tensor<1, dim>>        &offsets)
   {
     AssertDimension(ids.size(), points.size());
     AssertDimension(offsets.size(), points.size());

@@ -266,7 +266,7 @@ namespace mpmcd
   void
   Simulator<dim>::advance(const double step_size, const unsigned int level)
   {
-    dt                           = step_size;
+    dt                            = step_size;
     const auto saved_rigid_states = rigid_states;
     try
       {
@@ -304,8 +304,8 @@ namespace mpmcd
                     ExcMessage(what.rfind("Numerical failure", 0) == 0 ?
                                  what :
                                  "Numerical failure in step " +
-                                   std::to_string(step + 1) + " (t = " +
-                                   format_number(time + dt) +
+                                   std::to_string(step + 1) +
+                                   " (t = " + format_number(time + dt) +
                                    " s), moving the points: " + what));
       }
     time += dt;

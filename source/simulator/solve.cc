@@ -46,7 +46,7 @@ namespace mpmcd
     monitor.reset(parameters.displacement_tolerance,
                   parameters.energy_tolerance);
     std::vector<Vector<double>> free_increment(nb), increment(nb);
-    bool                        converged = false;
+    bool                        converged                    = false;
     unsigned int                n_unconverged_contact_solves = 0;
     for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)
       {
@@ -56,15 +56,15 @@ namespace mpmcd
         if (k == 1 && !tangent_constant)
           AssertThrow(smallest_step_jacobian() > 0,
                       ExcMessage("Numerical failure in step " +
-                                 std::to_string(step + 1) + " (t = " +
-                                 format_number(time) + " s to " +
+                                 std::to_string(step + 1) +
+                                 " (t = " + format_number(time) + " s to " +
                                  format_number(time + dt) +
                                  " s): the predicted displacement inverts a "
                                  "material point. Reduce 'Time/Time step'."));
         if (k > 1 && !tangent_constant)
           {
-            double       J     = smallest_step_jacobian();
-            double       alpha = 1;
+            double       J          = smallest_step_jacobian();
+            double       alpha      = 1;
             unsigned int n_halvings = 0;
             for (; !(J > 0) && n_halvings < 10; ++n_halvings)
               {
@@ -150,8 +150,8 @@ namespace mpmcd
                           n_unconverged_contact_solves < 3,
                         ExcMessage(
                           "Numerical failure in step " +
-                          std::to_string(step + 1) + " (t = " +
-                          format_number(time) + " s to " +
+                          std::to_string(step + 1) +
+                          " (t = " + format_number(time) + " s to " +
                           format_number(time + dt) + " s), Newton iteration " +
                           std::to_string(k) +
                           ": the contact solve did not converge in three "
@@ -225,8 +225,8 @@ namespace mpmcd
 
     AssertThrow(tangent_constant || smallest_step_jacobian() > 0,
                 ExcMessage("Numerical failure in step " +
-                           std::to_string(step + 1) + " (t = " +
-                           format_number(time) + " s to " +
+                           std::to_string(step + 1) +
+                           " (t = " + format_number(time) + " s to " +
                            format_number(time + dt) +
                            " s): the converged displacement inverts a "
                            "material point. Reduce 'Time/Time step'."));
@@ -257,8 +257,8 @@ namespace mpmcd
           for (unsigned int d = 0; d < dim; ++d)
             u[d] += c.values[v] * field.displacement[c.nodes[v] * dim + d];
         const double norm = u.norm();
-        largest = std::isfinite(norm) ? std::max(largest, norm) :
-                                        std::numeric_limits<double>::infinity();
+        largest           = std::isfinite(norm) ? std::max(largest, norm) :
+                                                  std::numeric_limits<double>::infinity();
       }
     return Utilities::MPI::max(largest, mpi_communicator);
   }
@@ -330,17 +330,18 @@ namespace mpmcd
             state.old_deformation_gradient[d][e] =
               props[P::deformation_gradient + d * dim + e];
         c.displacement_gradient = grad_u;
-        const double J_step = determinant(unit_symmetric_tensor<dim>() + grad_u);
+        const double J_step =
+          determinant(unit_symmetric_tensor<dim>() + grad_u);
         AssertThrow(J_step > 0 && std::isfinite(J_step),
-                    ExcMessage("a material point of body " +
-                               std::to_string(c.body) + " at " +
-                               format_number(particle.get_location()[0]) +
-                               ", " +
-                               format_number(particle.get_location()[1]) +
-                               " is inverted by the trial displacement "
-                               "(det(I + grad u) = " + format_number(J_step) +
-                               "). Reduce 'Time/Time step' or refine 'Grid/"
-                               "Cell size'."));
+                    ExcMessage(
+                      "a material point of body " + std::to_string(c.body) +
+                      " at " + format_number(particle.get_location()[0]) +
+                      ", " + format_number(particle.get_location()[1]) +
+                      " is inverted by the trial displacement "
+                      "(det(I + grad u) = " +
+                      format_number(J_step) +
+                      "). Reduce 'Time/Time step' or refine 'Grid/"
+                      "Cell size'."));
         const Tensor<2, dim> P_step =
           parameters.bodies[c.body].material->step_stress(state);
 

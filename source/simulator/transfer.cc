@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <map>
 
 namespace mpmcd
@@ -387,8 +386,8 @@ namespace mpmcd
         const auto it = slot.find(particle.get_id());
         if (it == slot.end())
           continue;
-        const auto   props = particle.get_properties();
-        double      *s     = &local[it->second * width];
+        const auto props = particle.get_properties();
+        double    *s     = &local[it->second * width];
         for (unsigned int d = 0; d < dim; ++d)
           s[d] = particle.get_location()[d];
         for (unsigned int k = 0; k < dim * dim; ++k)
@@ -397,16 +396,15 @@ namespace mpmcd
     Utilities::MPI::sum(ArrayView<const double>(local.data(), local.size()),
                         mpi_communicator,
                         ArrayView<double>(state.data(), state.size()));
-    const auto anchor = [&](const types::particle_index id,
-                            Point<dim>                 &x,
-                            Tensor<2, dim>             &F) {
-      const double *s = &state[slot.at(id) * width];
-      for (unsigned int d = 0; d < dim; ++d)
-        x[d] = s[d];
-      for (unsigned int d = 0; d < dim; ++d)
-        for (unsigned int e = 0; e < dim; ++e)
-          F[d][e] = s[dim + d * dim + e];
-    };
+    const auto anchor =
+      [&](const types::particle_index id, Point<dim> &x, Tensor<2, dim> &F) {
+        const double *s = &state[slot.at(id) * width];
+        for (unsigned int d = 0; d < dim; ++d)
+          x[d] = s[d];
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            F[d][e] = s[dim + d * dim + e];
+      };
 
     const double h = grid.cell_size();
     for (auto &outline : outlines)

@@ -12,11 +12,11 @@
 #ifndef mpmcd_tests_compaction_common_h
 #define mpmcd_tests_compaction_common_h
 
-#include "../tests.h"
-
 #include <mpmcd/contact/polygon_overlap.h>
 
 #include <sstream>
+
+#include "../tests.h"
 
 namespace mpmcd_tests
 {
@@ -27,7 +27,8 @@ namespace mpmcd_tests
   {
     /** Largest overlap_area over the run (fraction of the box area). */
     double max_overlap;
-    /** Deepest outline marker of a body inside another's outline at the end [m]. */
+    /** Deepest outline marker of a body inside another's outline at the end
+     * [m]. */
     double max_depth;
   };
 
@@ -52,9 +53,9 @@ namespace mpmcd_tests
                 double d = std::numeric_limits<double>::max();
                 for (unsigned int k = 0; k < pb.size(); ++k)
                   {
-                    const Point<2>     &p = pb[k], &q = pb[(k + 1) % pb.size()];
-                    const Tensor<1, 2> e  = q - p;
-                    const double       t  = std::clamp(
+                    const Point<2>    &p = pb[k], &q = pb[(k + 1) % pb.size()];
+                    const Tensor<1, 2> e = q - p;
+                    const double       t = std::clamp(
                       (x - p) * e / std::max(e.norm_square(), 1e-300), 0., 1.);
                     d = std::min(d, x.distance(p + t * e));
                   }
@@ -92,7 +93,8 @@ subsection Time
   set Time step = 1e-6
 end
 subsection Grid
-  set Cell size       = )" + std::to_string(h) + R"(
+  set Cell size       = )" + std::to_string(h) +
+                              R"(
   set Lower corner    = -3e-4, -3e-4
   set Upper corner    = 2.3e-3, 3.1e-3
   set Shape functions = gimp
@@ -102,33 +104,39 @@ subsection Solver
   set Energy tolerance       = 1e-6
 end
 subsection Contact
-  set Outline motion       = )" + outline_motion + R"(
+  set Outline motion       = )" +
+                              outline_motion + R"(
   set Tolerance            = 1e-6
   set Max sweeps           = 100000
-  set Friction coefficient = )" + mu_s + R"(
+  set Friction coefficient = )" +
+                              mu_s + R"(
 end
 subsection Walls
   set Names = left, right, bottom, top
   subsection left
     set Point  = 0, 0
     set Normal = 1, 0
-    set Friction coefficient = )" + mu_s + R"(
+    set Friction coefficient = )" +
+                              mu_s + R"(
   end
   subsection right
     set Point  = 2e-3, 0
     set Normal = -1, 0
-    set Friction coefficient = )" + mu_s + R"(
+    set Friction coefficient = )" +
+                              mu_s + R"(
   end
   subsection bottom
     set Point  = 0, 0
     set Normal = 0, 1
-    set Friction coefficient = )" + mu_s + R"(
+    set Friction coefficient = )" +
+                              mu_s + R"(
   end
   subsection top
     set Point    = 0, 2.9e-3
     set Normal   = 0, -1
     set Velocity = 0, -5
-    set Friction coefficient = )" + mu_s + R"(
+    set Friction coefficient = )" +
+                              mu_s + R"(
   end
 end
 subsection Box
@@ -165,42 +173,40 @@ end
     const auto total_mass = [&s](const unsigned int r) {
       double m = 0;
       for (const auto &name : s.column_names())
-        if (name.rfind("body_", 0) == 0 &&
-            name.size() > 5 && name.substr(name.size() - 5) == "_mass")
+        if (name.rfind("body_", 0) == 0 && name.size() > 5 &&
+            name.substr(name.size() - 5) == "_mass")
           m += s.get(name, r);
       return m;
     };
-    double max_mass_change = 0;
-    bool         monotone    = true;
+    double       max_mass_change = 0;
+    bool         monotone        = true;
     double       max_overlap = 0, max_volume_change = 0;
     unsigned int max_newton = 0, max_coordination_row = 0;
     for (unsigned int r = 0; r < n; ++r)
       {
         if (r > 0)
           monotone =
-            monotone && (s.get("packing_fraction", r) >
-                           s.get("packing_fraction", r - 1) &&
-                         s.get("vertical_strain", r) >
-                           s.get("vertical_strain", r - 1));
-        max_mass_change =
-          std::max(max_mass_change,
-                   std::abs(total_mass(r) / total_mass(0) - 1));
-        max_overlap = std::max(max_overlap, s.get("overlap_area", r));
+            monotone &&
+            (s.get("packing_fraction", r) > s.get("packing_fraction", r - 1) &&
+             s.get("vertical_strain", r) > s.get("vertical_strain", r - 1));
+        max_mass_change = std::max(max_mass_change,
+                                   std::abs(total_mass(r) / total_mass(0) - 1));
+        max_overlap     = std::max(max_overlap, s.get("overlap_area", r));
         max_volume_change =
           std::max(max_volume_change,
                    std::abs(std::log(s.get("solid_volume", r) /
                                      s.get("solid_volume", 0))));
-        max_newton = std::max(max_newton,
-                              static_cast<unsigned int>(
-                                s.get("newton_iterations", r)));
+        max_newton =
+          std::max(max_newton,
+                   static_cast<unsigned int>(s.get("newton_iterations", r)));
         if (s.get("coordination", r) >
             s.get("coordination", max_coordination_row))
           max_coordination_row = r;
       }
     const double eps = s.get("vertical_strain", n - 1);
     std::cerr << "mu = " << mu << ": phi " << s.get("packing_fraction", 0)
-              << " -> " << s.get("packing_fraction", n - 1) << " at eps "
-              << eps << ", ln(Vs/Vs0) "
+              << " -> " << s.get("packing_fraction", n - 1) << " at eps " << eps
+              << ", ln(Vs/Vs0) "
               << std::log(s.get("solid_volume", n - 1) /
                           s.get("solid_volume", 0))
               << ", max overlap " << max_overlap << ", Newton max "

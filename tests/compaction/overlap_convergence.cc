@@ -18,12 +18,11 @@ main(int argc, char *argv[])
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                         log;
-  const auto coarse = mpmcd_tests::run_short_compaction(0, 1e-4, "nodes");
-  const auto fine   = mpmcd_tests::run_short_compaction(0, 5e-5, "nodes");
-  const double ratio = fine.max_overlap / coarse.max_overlap;
+  const auto   coarse = mpmcd_tests::run_short_compaction(0, 1e-4, "nodes");
+  const auto   fine   = mpmcd_tests::run_short_compaction(0, 5e-5, "nodes");
+  const double ratio  = fine.max_overlap / coarse.max_overlap;
   std::cerr << "max overlap_area " << coarse.max_overlap << " (h = 1e-4), "
-            << fine.max_overlap << " (h = 5e-5), ratio " << ratio
-            << std::endl;
+            << fine.max_overlap << " (h = 5e-5), ratio " << ratio << std::endl;
   mpmcd_tests::check("overlap_area falls by at least 40% when h is halved",
                      coarse.max_overlap > 0 && ratio < 0.6);
 }

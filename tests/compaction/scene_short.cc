@@ -19,24 +19,25 @@ main(int argc, char *argv[])
         {"Time/End time", "2e-5"}, {"Contact/Friction coefficient", mu}};
       for (const std::string wall : {"left", "right", "bottom", "top"})
         overrides.emplace_back("Walls/" + wall + "/Friction coefficient", mu);
-      const mpmcd::Statistics s = mpmcd_tests::run_scene(
-        SOURCE_DIR "/../../prm/compaction.prm", overrides);
-      const unsigned int n  = s.n_rows();
-      const double       h0 = s.get("box_height", 0);
+      const mpmcd::Statistics s =
+        mpmcd_tests::run_scene(SOURCE_DIR "/../../prm/compaction.prm",
+                               overrides);
+      const unsigned int n            = s.n_rows();
+      const double       h0           = s.get("box_height", 0);
       double             worst_strain = 0, worst_phi = 0;
-      bool               rising       = true;
+      bool               rising = true;
       for (unsigned int r = 1; r < n; ++r)
         {
           const double eps = std::log(h0 / (h0 - 5 * s.get("time", r)));
           worst_strain =
             std::max(worst_strain,
                      std::abs(s.get("vertical_strain", r) / eps - 1));
-          const double phi = s.get("packing_fraction", 0) *
-                             s.get("solid_volume", r) /
-                             s.get("solid_volume", 0) *
-                             std::exp(s.get("vertical_strain", r));
-          worst_phi = std::max(
-            worst_phi, std::abs(s.get("packing_fraction", r) / phi - 1));
+          const double phi =
+            s.get("packing_fraction", 0) * s.get("solid_volume", r) /
+            s.get("solid_volume", 0) * std::exp(s.get("vertical_strain", r));
+          worst_phi =
+            std::max(worst_phi,
+                     std::abs(s.get("packing_fraction", r) / phi - 1));
           rising = rising && s.get("packing_fraction", r) >
                                s.get("packing_fraction", r - 1);
         }

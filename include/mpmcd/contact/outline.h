@@ -65,7 +65,7 @@ namespace mpmcd
      */
     void
     set_anchors(const std::vector<types::particle_index> &anchors,
-                const std::vector<Tensor<1, dim>>         &offsets);
+                const std::vector<Tensor<1, dim>>        &offsets);
 
     /**
      * Whether the markers are attached to material points.
