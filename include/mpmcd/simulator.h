@@ -419,10 +419,6 @@ namespace mpmcd
     /** @{ */
 
     /**
-     * Newton iterations with the contact problem; throws with the residual
-     * history if they do not converge.
-     */
-    /**
      * One step of size @p step_size: transfer to the grid, contact
      * detection, the Newton solve, transfer to the points, walls. A step
      * whose solve fails is redone as two of half the size, at most
@@ -431,6 +427,51 @@ namespace mpmcd
     void
     advance(const double step_size, const unsigned int level);
 
+    /**
+     * One step of an adaptive run ('Time/Adaptive'): tries the step size
+     * chosen after the last step (clipped to the end time), cuts and redoes
+     * it while it fails or exceeds 'Time/Displacement limit', then chooses
+     * the next size.
+     */
+    void
+    advance_adaptive();
+
+    /**
+     * The part of a step that a failure may abandon: transfer to the grid,
+     * contact detection and the Newton solve with dt = @p step_size. Throws
+     * on a numerical failure; nothing of the points has changed then, but
+     * the rigid bodies' states must be restored by the caller.
+     */
+    void
+    attempt_step(const double step_size);
+
+    /**
+     * The rest of a step whose solve succeeded: transfer to the points,
+     * time and walls advanced.
+     */
+    void
+    complete_step();
+
+    /**
+     * Whether a failed step may be redone smaller (halvings or adaptive
+     * steps): then the solve gives up early on a hopeless step.
+     */
+    bool
+    steps_may_be_redone() const;
+
+    /**
+     * The message of a numerical failure in the current step: "Numerical
+     * failure in step N (t = a s to b s), Newton iteration k: @p what"
+     * (without the iteration when @p iteration is 0).
+     */
+    std::string
+    failure_message(const unsigned int iteration,
+                    const std::string &what) const;
+
+    /**
+     * Newton iterations with the contact problem; throws with the residual
+     * history if they do not converge.
+     */
     void
     solve_time_step();
 
@@ -721,7 +762,16 @@ namespace mpmcd
     /** Halvings of Newton increments that inverted a point, this step. */
     unsigned int newton_halvings;
     /** Steps of reduced size that made up the last step (1: none). */
-    unsigned int                                n_substeps;
+    unsigned int n_substeps;
+    /** Cuts of the step size before the last step succeeded (adaptive). */
+    unsigned int n_time_step_cuts;
+    /**
+     * The largest displacement of a material point of a deformable body in
+     * the last step (at its last Newton iterate).
+     */
+    double max_point_displacement;
+    /** Size of the next step of an adaptive run. */
+    double                                      next_time_step;
     unsigned int                                output_index;
     NewtonMonitor                               monitor;
     Statistics                                  statistics;

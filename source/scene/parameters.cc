@@ -226,6 +226,53 @@ namespace mpmcd
         "redone as two steps of half the size, recursively up to this many "
         "times (column 'substeps' of statistics.csv); 0: the run stops at "
         "the first failure with its message.");
+      prm.declare_entry(
+        "Adaptive",
+        "false",
+        Patterns::Bool(),
+        "Let the step size follow the solver. 'Time step' is then the first "
+        "step; a step that converges in at most 'Easy Newton iterations' "
+        "makes the next one 'Growth factor' larger (up to 'Maximum time "
+        "step'); a step that fails (Newton, the contact solve, an inverted "
+        "point, see 'Max step halvings') is cut by 'Cut factor' and redone, "
+        "down to 'Minimum time step', each cut written to the screen and "
+        "counted in column 'time_step_cuts'. With 'Displacement limit' > 0 "
+        "the limit also decides the size. The last step ends at 'End time'. "
+        "Replaces 'Max step halvings'.");
+      prm.declare_entry("Minimum time step",
+                        "1e-12",
+                        Patterns::Double(0),
+                        "With 'Adaptive': a step that would have to be cut "
+                        "below this size stops the run with the failure's "
+                        "message [s].");
+      prm.declare_entry("Maximum time step",
+                        "0",
+                        Patterns::Double(0),
+                        "With 'Adaptive': the largest step [s]; 0: no bound.");
+      prm.declare_entry("Growth factor",
+                        "1.25",
+                        Patterns::Double(1),
+                        "With 'Adaptive': factor (>= 1) by which the step "
+                        "grows after an easy step.");
+      prm.declare_entry("Cut factor",
+                        "0.5",
+                        Patterns::Double(0, 1),
+                        "With 'Adaptive': factor (0 < f < 1) by which a failed "
+                        "step is cut before it is redone.");
+      prm.declare_entry("Easy Newton iterations",
+                        "4",
+                        Patterns::Integer(1),
+                        "With 'Adaptive': a step converged in at most this "
+                        "many Newton iterations lets the next one grow.");
+      prm.declare_entry(
+        "Displacement limit",
+        "0",
+        Patterns::Double(0),
+        "With 'Adaptive': the accuracy tolerance, the largest displacement "
+        "of a material point in one step as a fraction of 'Grid/Cell size'. "
+        "A step above it is redone smaller (scaled to 0.9 of the limit), "
+        "and the next step is sized to stay below it; 0: no limit, the "
+        "size follows the solver alone.");
     }
     prm.leave_subsection();
 
@@ -626,10 +673,31 @@ namespace mpmcd
     time_step                        = prm.get_double("Time step");
     max_step_halvings                = prm.get_integer("Max step halvings");
     const std::string time_step_text = prm.get("Time step");
+    adaptive_time_step               = prm.get_bool("Adaptive");
+    minimum_time_step                = prm.get_double("Minimum time step");
+    maximum_time_step                = prm.get_double("Maximum time step");
+    time_step_growth                 = prm.get_double("Growth factor");
+    time_step_cut                    = prm.get_double("Cut factor");
+    easy_newton_iterations = prm.get_integer("Easy Newton iterations");
+    displacement_limit     = prm.get_double("Displacement limit");
     prm.leave_subsection();
     require(time_step > 0,
             "Parameter 'Time/Time step' must be positive, but is " +
               time_step_text + ".");
+    if (adaptive_time_step)
+      {
+        require(minimum_time_step > 0 && minimum_time_step <= time_step,
+                "Parameter 'Time/Minimum time step' must be positive and at "
+                "most 'Time/Time step' (" +
+                  time_step_text + ").");
+        require(maximum_time_step == 0 || maximum_time_step >= time_step,
+                "Parameter 'Time/Maximum time step' must be 0 (no bound) or "
+                "at least 'Time/Time step' (" +
+                  time_step_text + ").");
+        require(time_step_cut > 0 && time_step_cut < 1,
+                "Parameter 'Time/Cut factor' must lie strictly between 0 "
+                "and 1.");
+      }
     require(end_time >= 0, "Parameter 'Time/End time' must not be negative.");
 
     prm.enter_subsection("Grid");

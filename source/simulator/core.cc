@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 namespace mpmcd
@@ -39,6 +40,9 @@ namespace mpmcd
     , contact_sweeps(0)
     , newton_halvings(0)
     , n_substeps(0)
+    , n_time_step_cuts(0)
+    , max_point_displacement(0)
+    , next_time_step(parameters.time_step)
     , output_index(0)
   {
     validate_scene();
@@ -255,9 +259,56 @@ namespace mpmcd
   void
   Simulator<dim>::run()
   {
-    const unsigned int n_steps = static_cast<unsigned int>(
-      std::ceil(parameters.end_time / parameters.time_step - 1e-9));
-    run_steps(n_steps);
+    if (parameters.adaptive_time_step)
+      run_steps(std::numeric_limits<unsigned int>::max());
+    else
+      run_steps(static_cast<unsigned int>(
+        std::ceil(parameters.end_time / parameters.time_step - 1e-9)));
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::attempt_step(const double step_size)
+  {
+    dt = step_size;
+    {
+      TimerOutput::Scope t(*timer, "1 transfer to grid");
+      setup_body_dofs();
+      compute_point_cache();
+      particles_to_grid();
+    }
+    {
+      TimerOutput::Scope t(*timer, "2 contact detection");
+      find_contacts();
+    }
+    solve_time_step();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::complete_step()
+  {
+    try
+      {
+        TimerOutput::Scope t(*timer, "5 transfer to points");
+        grid_to_particles();
+      }
+    catch (const ExceptionBase &e)
+      {
+        const std::string what = error_message(e);
+        AssertThrow(false,
+                    ExcMessage(
+                      what.rfind("Numerical failure", 0) == 0 ?
+                        what :
+                        failure_message(0, "moving the points: " + what)));
+      }
+    time += dt;
+    move_walls();
+    ++n_substeps;
   }
 
 
@@ -266,21 +317,10 @@ namespace mpmcd
   void
   Simulator<dim>::advance(const double step_size, const unsigned int level)
   {
-    dt                            = step_size;
     const auto saved_rigid_states = rigid_states;
     try
       {
-        {
-          TimerOutput::Scope t(*timer, "1 transfer to grid");
-          setup_body_dofs();
-          compute_point_cache();
-          particles_to_grid();
-        }
-        {
-          TimerOutput::Scope t(*timer, "2 contact detection");
-          find_contacts();
-        }
-        solve_time_step();
+        attempt_step(step_size);
       }
     catch (const ExceptionBase &e)
       {
@@ -292,25 +332,131 @@ namespace mpmcd
         advance(step_size / 2, level + 1);
         return;
       }
-    try
+    complete_step();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::advance_adaptive()
+  {
+    const double remaining = parameters.end_time - time;
+    double       size      = std::min(next_time_step, remaining);
+    // No sliver of a step at the end: stretch the last one a little.
+    if (remaining - size < 0.1 * size)
+      size = remaining;
+    const double limit = parameters.displacement_limit * grid.cell_size();
+    const auto   saved_rigid_states = rigid_states;
+    n_time_step_cuts                = 0;
+    double moved                    = 0;
+    // The displacement of the last attempt rejected for the limit; whether
+    // the accepted step exceeds the limit whatever its size.
+    double rejected_moved   = 0;
+    bool   beyond_the_limit = false;
+    while (true)
       {
-        TimerOutput::Scope t(*timer, "5 transfer to points");
-        grid_to_particles();
+        std::string why, full_message;
+        double      factor = parameters.time_step_cut;
+        try
+          {
+            attempt_step(size);
+            moved = limit > 0 ? max_point_displacement : 0;
+            // A displacement that does not shrink with the step is not the
+            // motion over the step but a correction (a gap closed at once,
+            // see 'Contact/Gap rule'): no smaller step would remove it.
+            beyond_the_limit = moved > limit && rejected_moved > 0 &&
+                               moved > 0.75 * rejected_moved;
+            if (beyond_the_limit)
+              pcout << "Step " << step + 1 << " (t = " << format_number(time)
+                    << " s): a material point moved "
+                    << format_number(moved / grid.cell_size())
+                    << " cells whatever the step size (a contact "
+                       "correction); accepted above 'Time/Displacement "
+                       "limit'."
+                    << std::endl;
+            else if (moved > limit)
+              {
+                rejected_moved = moved;
+                why            = "a material point moved " +
+                      format_number(moved / grid.cell_size()) +
+                      " cells, more than 'Time/Displacement limit' = " +
+                      format_number(parameters.displacement_limit);
+                full_message = why;
+                factor = std::max(0.1, 0.9 * limit / moved);
+              }
+          }
+        catch (const ExceptionBase &e)
+          {
+            // For the log: the failure without this step's prefix and
+            // without the residual history.
+            full_message         = error_message(e);
+            const std::string at = failure_message(0, "");
+            why                  = full_message;
+            if (why.rfind(at.substr(0, at.size() - 2), 0) == 0)
+              why = why.substr(at.size() - 2);
+            if (why.rfind(": ", 0) == 0 || why.rfind(", ", 0) == 0)
+              why = why.substr(2);
+            why = why.substr(0, why.find(" Residual history:"));
+          }
+        if (why.empty())
+          break;
+
+        const double smaller = factor * size;
+        AssertThrow(smaller >= parameters.minimum_time_step,
+                    ExcMessage(
+                      "Numerical failure in step " + std::to_string(step + 1) +
+                      " (t = " + format_number(time) +
+                      " s): the time step would have to be cut to " +
+                      format_number(smaller) +
+                      " s, below 'Time/Minimum time step' = " +
+                      format_number(parameters.minimum_time_step) +
+                      " s. The last failure, at dt = " + format_number(size) +
+                      " s:\n" + full_message));
+        pcout << "Step " << step + 1 << " (t = " << format_number(time)
+              << " s): time step cut from " << format_number(size) << " to "
+              << format_number(smaller) << " s: " << why << std::endl;
+        rigid_states = saved_rigid_states;
+        ++n_time_step_cuts;
+        size = smaller;
       }
-    catch (const ExceptionBase &e)
-      {
-        const std::string what = error_message(e);
-        AssertThrow(false,
-                    ExcMessage(what.rfind("Numerical failure", 0) == 0 ?
-                                 what :
-                                 "Numerical failure in step " +
-                                   std::to_string(step + 1) +
-                                   " (t = " + format_number(time + dt) +
-                                   " s), moving the points: " + what));
-      }
-    time += dt;
-    move_walls();
-    ++n_substeps;
+    complete_step();
+
+    double next = size;
+    if (n_time_step_cuts == 0 &&
+        newton_iterations <= parameters.easy_newton_iterations)
+      next *= parameters.time_step_growth;
+    // The displacement grows with the step: keep the next one below the
+    // limit.
+    if (limit > 0 && moved > 0 && !beyond_the_limit)
+      next = std::min(next, size * 0.9 * limit / moved);
+    if (parameters.maximum_time_step > 0)
+      next = std::min(next, parameters.maximum_time_step);
+    next_time_step = std::max(next, parameters.minimum_time_step);
+  }
+
+
+
+  template <int dim>
+  bool
+  Simulator<dim>::steps_may_be_redone() const
+  {
+    return parameters.adaptive_time_step || parameters.max_step_halvings > 0;
+  }
+
+
+
+  template <int dim>
+  std::string
+  Simulator<dim>::failure_message(const unsigned int iteration,
+                                  const std::string &what) const
+  {
+    return "Numerical failure in step " + std::to_string(step + 1) +
+           " (t = " + format_number(time) + " s to " +
+           format_number(time + dt) + " s)" +
+           (iteration > 0 ? ", Newton iteration " + std::to_string(iteration) :
+                            std::string()) +
+           ": " + what;
   }
 
 
@@ -331,11 +477,21 @@ namespace mpmcd
           write_fields();
       }
 
-    const unsigned int last_step = step + n_steps;
+    const unsigned int last_step =
+      n_steps > std::numeric_limits<unsigned int>::max() - step ?
+        std::numeric_limits<unsigned int>::max() :
+        step + n_steps;
     while (step < last_step)
       {
         n_substeps = 0;
-        advance(parameters.time_step, 0);
+        if (parameters.adaptive_time_step)
+          {
+            if (time >= parameters.end_time * (1 - 1e-12))
+              break;
+            advance_adaptive();
+          }
+        else
+          advance(parameters.time_step, 0);
         ++step;
         {
           TimerOutput::Scope t(*timer, "6 output");
@@ -344,7 +500,9 @@ namespace mpmcd
               step % parameters.output_interval == 0)
             write_fields();
         }
-        report_progress(step == last_step);
+        report_progress(step == last_step ||
+                        (parameters.adaptive_time_step &&
+                         time >= parameters.end_time * (1 - 1e-12)));
       }
     if (parameters.output_interval > 0 &&
         step % parameters.output_interval != 0)

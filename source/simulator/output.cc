@@ -96,6 +96,9 @@ namespace mpmcd
     statistics.add_value("nlgs_sweeps", step > 0 ? contact_sweeps : 0);
     statistics.add_value("newton_halvings", step > 0 ? newton_halvings : 0);
     statistics.add_value("substeps", step > 0 ? n_substeps : 0);
+    statistics.add_value("time_step_cuts", step > 0 ? n_time_step_cuts : 0);
+    statistics.add_value("max_point_displacement",
+                         step > 0 ? max_point_displacement : 0.);
     statistics.add_value("dofs", n_dofs);
     statistics.add_value("contact_candidates", contacts.size());
     statistics.add_value("contact_nodes", n_status[1] + n_status[2]);

@@ -55,12 +55,10 @@ namespace mpmcd
         // line search on det(I + grad u) > 0), at most 10 times.
         if (k == 1 && !tangent_constant)
           AssertThrow(smallest_step_jacobian() > 0,
-                      ExcMessage("Numerical failure in step " +
-                                 std::to_string(step + 1) +
-                                 " (t = " + format_number(time) + " s to " +
-                                 format_number(time + dt) +
-                                 " s): the predicted displacement inverts a "
-                                 "material point. Reduce 'Time/Time step'."));
+                      ExcMessage(failure_message(
+                        0,
+                        "the predicted displacement inverts a "
+                        "material point. Reduce 'Time/Time step'.")));
         if (k > 1 && !tangent_constant)
           {
             double       J          = smallest_step_jacobian();
@@ -75,18 +73,14 @@ namespace mpmcd
               }
             newton_halvings += n_halvings;
             AssertThrow(J > 0,
-                        ExcMessage(
-                          "Numerical failure in step " +
-                          std::to_string(step + 1) +
-                          " (t = " + format_number(time) + " s to " +
-                          format_number(time + dt) + " s), Newton iteration " +
-                          std::to_string(k) +
-                          ": the increment inverts a material point even "
+                        ExcMessage(failure_message(
+                          k,
+                          "the increment inverts a material point even "
                           "when cut to 1/1024 (smallest det(I + grad u) = " +
-                          format_number(J) +
-                          "). Reduce 'Time/Time step' or refine "
-                          "'Grid/Cell size'.\nResidual history:\n" +
-                          monitor.history()));
+                            format_number(J) +
+                            "). Reduce 'Time/Time step' or refine "
+                            "'Grid/Cell size'.\nResidual history:\n" +
+                            monitor.history())));
           }
         try
           {
@@ -98,13 +92,10 @@ namespace mpmcd
         catch (const ExceptionBase &e)
           {
             AssertThrow(false,
-                        ExcMessage(
-                          "Numerical failure in step " +
-                          std::to_string(step + 1) +
-                          " (t = " + format_number(time) + " s to " +
-                          format_number(time + dt) + " s), Newton iteration " +
-                          std::to_string(k) + ": " + error_message(e) +
-                          "\nResidual history:\n" + monitor.history()));
+                        ExcMessage(failure_message(k,
+                                                   error_message(e) +
+                                                     "\nResidual history:\n" +
+                                                     monitor.history())));
           }
         if (!contacts.empty() && (k == 1 || !tangent_constant))
           {
@@ -146,16 +137,12 @@ namespace mpmcd
             // cheaper than the remaining Newton iterations.
             n_unconverged_contact_solves =
               contact_converged ? 0 : n_unconverged_contact_solves + 1;
-            AssertThrow(parameters.max_step_halvings == 0 ||
+            AssertThrow(!steps_may_be_redone() ||
                           n_unconverged_contact_solves < 3,
-                        ExcMessage(
-                          "Numerical failure in step " +
-                          std::to_string(step + 1) +
-                          " (t = " + format_number(time) + " s to " +
-                          format_number(time + dt) + " s), Newton iteration " +
-                          std::to_string(k) +
-                          ": the contact solve did not converge in three "
-                          "iterations in a row ('Contact/Max sweeps')."));
+                        ExcMessage(failure_message(
+                          k,
+                          "the contact solve did not converge in three "
+                          "iterations in a row ('Contact/Max sweeps').")));
             for (unsigned int b = 0; b < nb; ++b)
               contact_nodal_forces(b, contact_forces, fields[b].contact_force);
           }
@@ -185,21 +172,19 @@ namespace mpmcd
         // A material point moves by less than a cell in a step; an iterate
         // beyond that is a failed solve, not a state to converge to. (Nodes
         // of tiny mass may move further: the points do not feel them.)
-        const double largest = largest_point_displacement();
+        const double largest   = largest_point_displacement();
+        max_point_displacement = largest;
         AssertThrow(std::isfinite(largest) && largest < grid.cell_size(),
-                    ExcMessage(
-                      "Numerical failure in step " + std::to_string(step + 1) +
-                      " (t = " + format_number(time) + " s to " +
-                      format_number(time + dt) + " s), Newton iteration " +
-                      std::to_string(k) + ": a nodal displacement of " +
-                      format_number(largest) +
-                      " m of a material point exceeds the cell size in one "
-                      "step" +
-                      (contact_converged ? "" :
-                                           " (the contact solve did not "
-                                           "converge)") +
-                      ". Reduce 'Time/Time step'.\nResidual history:\n" +
-                      monitor.history()));
+                    ExcMessage(failure_message(
+                      k,
+                      "a nodal displacement of " + format_number(largest) +
+                        " m of a material point exceeds the cell size in one "
+                        "step" +
+                        (contact_converged ? "" :
+                                             " (the contact solve did not "
+                                             "converge)") +
+                        ". Reduce 'Time/Time step'.\nResidual history:\n" +
+                        monitor.history())));
         if (monitor.add_iteration(std::sqrt(norm_square),
                                   std::sqrt(u_square),
                                   energy,
@@ -224,12 +209,10 @@ namespace mpmcd
                   "iterations."));
 
     AssertThrow(tangent_constant || smallest_step_jacobian() > 0,
-                ExcMessage("Numerical failure in step " +
-                           std::to_string(step + 1) +
-                           " (t = " + format_number(time) + " s to " +
-                           format_number(time + dt) +
-                           " s): the converged displacement inverts a "
-                           "material point. Reduce 'Time/Time step'."));
+                ExcMessage(
+                  failure_message(0,
+                                  "the converged displacement inverts a "
+                                  "material point. Reduce 'Time/Time step'.")));
 
     // Keep the forces for the next step's warm start.
     previous_forces.clear();

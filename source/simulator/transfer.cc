@@ -239,12 +239,11 @@ namespace mpmcd
       {
         BodyField<dim> &field = fields[b];
         for (const double u : field.displacement)
-          AssertThrow(
-            std::isfinite(u),
-            ExcMessage("Numerical failure in step " + std::to_string(step + 1) +
-                       " (t = " + format_number(time + dt) +
-                       "): the nodal displacement of body " +
-                       std::to_string(b) + " is not a finite number."));
+          AssertThrow(std::isfinite(u),
+                      ExcMessage(failure_message(
+                        0,
+                        "the nodal displacement of body " + std::to_string(b) +
+                          " is not a finite number.")));
         Vector<double> &a = new_acceleration[b];
         a.reinit(field.displacement.size());
         for (unsigned int i = 0; i < a.size(); ++i)
@@ -296,13 +295,12 @@ namespace mpmcd
                            state.old_deformation_gradient;
         const double J = determinant(F);
         AssertThrow(J > 0 && std::isfinite(J),
-                    ExcMessage(
-                      "Numerical failure in step " + std::to_string(step + 1) +
-                      " (t = " + format_number(time + dt) +
-                      "): a material point of body " + std::to_string(c.body) +
-                      " was inverted (det F = " + format_number(J) +
-                      "). Reduce 'Time/Time step' or refine "
-                      "'Grid/Cell size'."));
+                    ExcMessage(failure_message(
+                      0,
+                      "a material point of body " + std::to_string(c.body) +
+                        " was inverted (det F = " + format_number(J) +
+                        "). Reduce 'Time/Time step' or refine "
+                        "'Grid/Cell size'.")));
 
         for (unsigned int d = 0; d < dim; ++d)
           {

@@ -123,6 +123,20 @@ namespace mpmcd
     double time_step;
     /** Halvings of a failed step before the run stops. */
     unsigned int max_step_halvings;
+    /** Whether the step size adapts ('Time/Adaptive'). */
+    bool adaptive_time_step;
+    /** Smallest step of an adaptive run. */
+    double minimum_time_step;
+    /** Largest step of an adaptive run; 0: no bound. */
+    double maximum_time_step;
+    /** Growth factor of the step after an easy step. */
+    double time_step_growth;
+    /** Factor by which a failed step is cut. */
+    double time_step_cut;
+    /** Newton iterations of a step that lets the next one grow. */
+    unsigned int easy_newton_iterations;
+    /** Largest point displacement per step, in cell sizes; 0: none. */
+    double displacement_limit;
 
     /** Cell size h. */
     double cell_size;
