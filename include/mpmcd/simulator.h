@@ -712,6 +712,23 @@ namespace mpmcd
     record_statistics();
 
     /**
+     * Update the energy balance with the step just taken: @p energy the
+     * bodies' kinetic plus strain energy, @p mass_moment the sum of m x
+     * over the points.
+     */
+    void
+    update_energy_balance(const double          energy,
+                          const Tensor<1, dim> &mass_moment);
+
+    /**
+     * Stop the run if the energy (@p energy, for the message) exceeds the
+     * initial energy plus the work done by more than 'Time/Energy growth
+     * limit' of the energy exchanged.
+     */
+    void
+    check_energy_balance(const double energy) const;
+
+    /**
      * Write the ParaView files of the current state.
      */
     void
@@ -745,6 +762,27 @@ namespace mpmcd
 
     std::vector<WallState<dim>> wall_states;
     double                      initial_box_height;
+
+    /**
+     * Energy balance, updated by record_statistics(): the kinetic plus
+     * strain energy at the start, the work done on the bodies since (by
+     * walls and gravity), the sum of its magnitude per step, and what the
+     * last step started from (the sum of m x over the points, the walls'
+     * points and forces).
+     */
+    struct EnergyBalance
+    {
+      double initial_energy = 0;
+      double work           = 0;
+      double exchanged      = 0;
+      /** (energy - initial - work) / (initial + exchanged). */
+      double relative_excess = 0;
+      /** Time of the last update. */
+      double                      time = 0;
+      Tensor<1, dim>              mass_moment;
+      std::vector<Point<dim>>     wall_points;
+      std::vector<Tensor<1, dim>> wall_forces;
+    } energy_balance;
 
     std::vector<ContactPoint<dim>> contacts;
     ContactProblem                 contact_problem;

@@ -265,6 +265,17 @@ namespace mpmcd
                         "With 'Adaptive': a step converged in at most this "
                         "many Newton iterations lets the next one grow.");
       prm.declare_entry(
+        "Energy growth limit",
+        "0.25",
+        Patterns::Double(0),
+        "The kinetic plus strain energy of the bodies may exceed their "
+        "initial energy plus the work done on them (by walls and gravity) "
+        "by at most this fraction of the energy exchanged (the initial "
+        "energy plus the sum of |work| of every step); above it the run "
+        "stops: a scheme that makes energy is giving garbage (a step much "
+        "longer than an impact). Column energy_excess; the 30-disk "
+        "compaction at dt = 1 us stays below 0.15. 0: no check.");
+      prm.declare_entry(
         "Displacement limit",
         "0",
         Patterns::Double(0),
@@ -680,6 +691,7 @@ namespace mpmcd
     time_step_cut                    = prm.get_double("Cut factor");
     easy_newton_iterations = prm.get_integer("Easy Newton iterations");
     displacement_limit     = prm.get_double("Displacement limit");
+    energy_growth_limit    = prm.get_double("Energy growth limit");
     prm.leave_subsection();
     require(time_step > 0,
             "Parameter 'Time/Time step' must be positive, but is " +

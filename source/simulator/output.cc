@@ -168,12 +168,20 @@ namespace mpmcd
                                inertia > 0 ? momentum / inertia : 0.);
         }
 
+    Tensor<1, dim> mass_moment;
+    for (unsigned int b = 0; b < nb; ++b)
+      for (unsigned int d = 0; d < dim; ++d)
+        mass_moment[d] += sums[3 + b * per + 1 + d];
+    update_energy_balance(sums[0] + sums[1], mass_moment);
+    statistics.add_value("energy_excess", energy_balance.relative_excess);
+
     for (const double value : sums)
       AssertThrow(std::isfinite(value),
                   ExcMessage("Numerical failure in step " +
                              std::to_string(step) +
                              " (t = " + format_number(time) +
-                             "): the state holds a NaN or infinity."));
+                             "): the state holds a NaN or infinity. Reduce "
+                             "'Time/Time step'."));
     statistics.end_row();
 
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
@@ -188,6 +196,76 @@ namespace mpmcd
         statistics.write_row(out, statistics.n_rows() - 1);
         AssertThrow(out.good(), ExcMessage("Cannot write '" + filename + "'."));
       }
+
+    // After the row is written, so that the step that fails is in it.
+    check_energy_balance(sums[0] + sums[1]);
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::update_energy_balance(const double          energy,
+                                        const Tensor<1, dim> &mass_moment)
+  {
+    EnergyBalance              &e  = energy_balance;
+    const unsigned int          nw = parameters.walls.size();
+    std::vector<Tensor<1, dim>> forces(nw);
+    for (unsigned int w = 0; w < nw; ++w)
+      forces[w] = wall_force(w);
+    if (step == 0)
+      e.initial_energy = energy;
+    else
+      {
+        // The trapezoidal rule's own work: the mean of the step's start and
+        // end gravity on the change of sum m x, and minus the mean of the
+        // start and end force on each wall (it pushes the bodies with
+        // minus the force on it) on the wall's displacement.
+        double work =
+          0.5 * (parameters.gravity_at(e.time) + parameters.gravity_at(time)) *
+          (mass_moment - e.mass_moment);
+        for (unsigned int w = 0; w < nw; ++w)
+          work -= 0.5 * (forces[w] + e.wall_forces[w]) *
+                  (wall_states[w].point - e.wall_points[w]);
+        e.work += work;
+        e.exchanged += std::abs(work);
+      }
+    e.time        = time;
+    e.mass_moment = mass_moment;
+    e.wall_forces = forces;
+    e.wall_points.resize(nw);
+    for (unsigned int w = 0; w < nw; ++w)
+      e.wall_points[w] = wall_states[w].point;
+
+    const double excess = energy - (e.initial_energy + e.work);
+    const double scale  = e.initial_energy + e.exchanged;
+    e.relative_excess   = scale > 0 ? excess / scale : 0;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::check_energy_balance(const double energy) const
+  {
+    const EnergyBalance &e = energy_balance;
+    AssertThrow(parameters.energy_growth_limit == 0 || step == 0 ||
+                  !(e.relative_excess > parameters.energy_growth_limit),
+                ExcMessage(
+                  "Numerical failure in step " + std::to_string(step) +
+                  " (t = " + format_number(time) +
+                  " s): the kinetic plus strain energy of the bodies, " +
+                  format_number(energy) +
+                  " J/m, exceeds their initial energy plus the work done on "
+                  "them, " +
+                  format_number(e.initial_energy + e.work) + " J/m, by " +
+                  format_number(100 * e.relative_excess) +
+                  "% of the energy exchanged, more than 'Time/Energy growth "
+                  "limit' = " +
+                  format_number(parameters.energy_growth_limit) +
+                  ": the time step is too long for what happens in it (an "
+                  "impact within one step). Reduce 'Time/Time step' (or "
+                  "'Time/Maximum time step' of an adaptive run)."));
   }
 
 

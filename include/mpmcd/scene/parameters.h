@@ -137,6 +137,8 @@ namespace mpmcd
     unsigned int easy_newton_iterations;
     /** Largest point displacement per step, in cell sizes; 0: none. */
     double displacement_limit;
+    /** Allowed energy gain, as a fraction of the energy exchanged. */
+    double energy_growth_limit;
 
     /** Cell size h. */
     double cell_size;
