@@ -383,7 +383,7 @@ namespace mpmcd
                       " cells, more than 'Time/Displacement limit' = " +
                       format_number(parameters.displacement_limit);
                 full_message = why;
-                factor = std::max(0.1, 0.9 * limit / moved);
+                factor       = std::max(0.1, 0.9 * limit / moved);
               }
           }
         catch (const ExceptionBase &e)
