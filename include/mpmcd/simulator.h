@@ -767,8 +767,8 @@ namespace mpmcd
      * Energy balance, updated by record_statistics(): the kinetic plus
      * strain energy at the start, the work done on the bodies since (by
      * walls and gravity), the sum of its magnitude per step, and what the
-     * last step started from (the sum of m x over the points, the walls'
-     * points and forces).
+     * last step started from (its time, the sum of m x over the points, the
+     * walls' points).
      */
     struct EnergyBalance
     {
@@ -778,10 +778,9 @@ namespace mpmcd
       /** (energy - initial - work) / (initial + exchanged). */
       double relative_excess = 0;
       /** Time of the last update. */
-      double                      time = 0;
-      Tensor<1, dim>              mass_moment;
-      std::vector<Point<dim>>     wall_points;
-      std::vector<Tensor<1, dim>> wall_forces;
+      double                  time = 0;
+      Tensor<1, dim>          mass_moment;
+      std::vector<Point<dim>> wall_points;
     } energy_balance;
 
     std::vector<ContactPoint<dim>> contacts;

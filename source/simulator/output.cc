@@ -208,31 +208,26 @@ namespace mpmcd
   Simulator<dim>::update_energy_balance(const double          energy,
                                         const Tensor<1, dim> &mass_moment)
   {
-    EnergyBalance              &e  = energy_balance;
-    const unsigned int          nw = parameters.walls.size();
-    std::vector<Tensor<1, dim>> forces(nw);
-    for (unsigned int w = 0; w < nw; ++w)
-      forces[w] = wall_force(w);
+    EnergyBalance     &e  = energy_balance;
+    const unsigned int nw = parameters.walls.size();
     if (step == 0)
       e.initial_energy = energy;
     else
       {
-        // The trapezoidal rule's own work: the mean of the step's start and
-        // end gravity on the change of sum m x, and minus the mean of the
-        // start and end force on each wall (it pushes the bodies with
-        // minus the force on it) on the wall's displacement.
+        // Gravity: the trapezoidal rule's mean of the step's start and end
+        // on the change of sum m x. A wall pushes the bodies with minus the
+        // force on it, the step's own contact force (an impulse over the
+        // step, not a value at an instant), along its displacement.
         double work =
           0.5 * (parameters.gravity_at(e.time) + parameters.gravity_at(time)) *
           (mass_moment - e.mass_moment);
         for (unsigned int w = 0; w < nw; ++w)
-          work -= 0.5 * (forces[w] + e.wall_forces[w]) *
-                  (wall_states[w].point - e.wall_points[w]);
+          work -= wall_force(w) * (wall_states[w].point - e.wall_points[w]);
         e.work += work;
         e.exchanged += std::abs(work);
       }
     e.time        = time;
     e.mass_moment = mass_moment;
-    e.wall_forces = forces;
     e.wall_points.resize(nw);
     for (unsigned int w = 0; w < nw; ++w)
       e.wall_points[w] = wall_states[w].point;
