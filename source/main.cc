@@ -11,7 +11,7 @@
 namespace
 {
   const char *usage =
-    "Usage: mpmcd FILE.prm [--set Section/Parameter=value]...\n"
+    "Usage: mpmcd FILE.prm [--set Section/Parameter=value]... [--resume DIR]\n"
     "       mpmcd --print-parameters [prm|json]\n"
     "       mpmcd --help\n"
     "\n"
@@ -19,7 +19,9 @@ namespace
     "Material Point Method, contact by nodal Contact Dynamics. Output goes\n"
     "to 'Output/Directory'. --set overrides a value of the file (repeatable),\n"
     "e.g. --set \"Time/Time step=1e-6\". --print-parameters prints every\n"
-    "parameter with its documentation and default value.\n";
+    "parameter with its documentation and default value. --resume DIR\n"
+    "continues the run whose checkpoint (see 'Checkpoint/Interval') is in\n"
+    "the output directory DIR, on any number of ranks.\n";
 }
 
 
@@ -35,6 +37,7 @@ main(int argc, char *argv[])
   try
     {
       std::string                                      filename;
+      std::string                                      resume;
       std::vector<std::pair<std::string, std::string>> overrides;
       for (int i = 1; i < argc; ++i)
         {
@@ -64,6 +67,14 @@ main(int argc, char *argv[])
                                        dealii::ParameterHandler::JSON :
                                        dealii::ParameterHandler::PRM);
               return 0;
+            }
+          else if (arg == "--resume")
+            {
+              AssertThrow(i + 1 < argc,
+                          dealii::ExcMessage("--resume needs the output "
+                                             "directory of the run to "
+                                             "continue."));
+              resume = argv[++i];
             }
           else if (arg == "--set")
             {
@@ -105,6 +116,8 @@ main(int argc, char *argv[])
         Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
         try
           {
+            if (!resume.empty())
+              simulator.resume(resume);
             simulator.run();
           }
         catch (const std::exception &e)

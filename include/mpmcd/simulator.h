@@ -24,6 +24,7 @@
 #include <deal.II/particles/particle_handler.h>
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <tuple>
@@ -315,6 +316,32 @@ namespace mpmcd
     std::vector<Vector<double>>
     velocity_response(const std::vector<Vector<double>> &f);
 
+    /**
+     * Continue the run whose checkpoint is in the output directory
+     * @p directory (its checkpoint.bin): the state at the end of the step it
+     * was written in replaces the initial one, statistics.csv is rewritten
+     * with the rows up to that step, and run() goes on from there. Refused,
+     * before any output is touched, if the checkpoint is missing or damaged
+     * or if a parameter other than 'Time/End time', 'Output/...' and
+     * 'Checkpoint/...' differs from the run that wrote it. The number of
+     * ranks may differ.
+     */
+    void
+    resume(const std::string &directory);
+
+    /**
+     * Write a checkpoint of the current state to checkpoint.bin in the
+     * output directory (run() does so as 'Checkpoint/...' asks).
+     */
+    void
+    write_checkpoint();
+
+    /**
+     * For tests: if set, called on rank 0 in the middle of writing a
+     * checkpoint file (half of it written, the last one untouched).
+     */
+    std::function<void()> checkpoint_interruption;
+
     // ---------------------------------------------------------------------
     /** @name Setup, once per run */
     /** @{ */
@@ -338,6 +365,44 @@ namespace mpmcd
      */
     void
     prepare_output();
+
+    /**
+     * Insert the material points at @p positions with ids @p ids and
+     * properties @p properties (PointProperty::n_properties per point, one
+     * after another) that lie in this rank's cells, in the order given.
+     * Every rank passes every point.
+     */
+    void
+    insert_points(const std::vector<Point<dim>>            &positions,
+                  const std::vector<types::particle_index> &ids,
+                  const std::vector<double>                &properties);
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Checkpoint and restart */
+    /** @{ */
+
+    /**
+     * Whether a checkpoint is due after the step just completed
+     * ('Checkpoint/Interval', 'Checkpoint/Wall time interval'); the same
+     * answer on every rank.
+     */
+    bool
+    checkpoint_due() const;
+
+    /**
+     * Every parameter value of the run that a restart must not change.
+     */
+    std::map<std::string, std::string>
+    fixed_parameter_values() const;
+
+    /**
+     * Write the state replicated on every rank (everything but the material
+     * points) to, or read it from, the boost archive @p ar.
+     */
+    template <class Archive>
+    void
+    serialize_replicated_state(Archive &ar);
     /** @} */
 
     // ---------------------------------------------------------------------
@@ -818,6 +883,10 @@ namespace mpmcd
     std::vector<std::pair<double, std::string>> contact_records;
     std::chrono::steady_clock::time_point       start_wall_time;
     std::chrono::steady_clock::time_point       last_progress;
+    /** When the last checkpoint was written (or the run started). */
+    std::chrono::steady_clock::time_point last_checkpoint_time;
+    /** The step of the last checkpoint written or resumed from. */
+    unsigned int last_checkpoint_step = 0;
     /** @} */
   };
 } // namespace mpmcd

@@ -646,6 +646,30 @@ namespace mpmcd
                         "Print the TimerOutput summary at the end.");
     }
     prm.leave_subsection();
+
+    prm.enter_subsection("Checkpoint");
+    {
+      prm.declare_entry(
+        "Interval",
+        "0",
+        Patterns::Integer(0),
+        "Steps between checkpoints; 0 for none. A checkpoint is the file "
+        "checkpoint.bin in 'Output/Directory': everything a run needs to "
+        "continue (the material points with all their properties, outlines, "
+        "rigid bodies, walls, contact forces for the warm start, time-step "
+        "control, energy balance, statistics and output history). It is "
+        "written completely to checkpoint.bin.new before it replaces the "
+        "last one, so that a crash while writing loses nothing. Continue a "
+        "run with 'mpmcd FILE.prm --resume DIR'; only 'Time/End time', "
+        "'Output/...' and 'Checkpoint/...' may differ from the run that "
+        "wrote it, on any number of ranks.");
+      prm.declare_entry("Wall time interval",
+                        "0",
+                        Patterns::Double(0),
+                        "Wall-clock seconds between checkpoints; 0 for none. "
+                        "With 'Interval' as well, whichever comes first.");
+    }
+    prm.leave_subsection();
   }
 
 
@@ -958,6 +982,11 @@ namespace mpmcd
     output_interval  = prm.get_integer("Interval");
     progress         = prm.get_bool("Progress");
     timer_summary    = prm.get_bool("Timer summary");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Checkpoint");
+    checkpoint_interval           = prm.get_integer("Interval");
+    checkpoint_wall_time_interval = prm.get_double("Wall time interval");
     prm.leave_subsection();
     require(!output_directory.empty(),
             "Parameter 'Output/Directory' must not be empty.");

@@ -187,7 +187,34 @@ namespace mpmcd
       }
 
     // Every rank seeds every body the same way and inserts the points that
-    // lie in its own cells (found arithmetically on the uniform grid).
+    // lie in its own cells.
+    std::vector<types::particle_index> ids(positions.size());
+    std::vector<double>                flat;
+    flat.reserve(positions.size() * P::n_properties);
+    for (unsigned int i = 0; i < positions.size(); ++i)
+      {
+        ids[i] = i;
+        flat.insert(flat.end(), properties[i].begin(), properties[i].end());
+      }
+    insert_points(positions, ids, flat);
+    n_initial_particles = particle_handler.n_global_particles();
+    AssertThrow(n_initial_particles > 0,
+                ExcMessage("The bodies have no material points: is 'Grid/"
+                           "Cell size' larger than the bodies?"));
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::insert_points(const std::vector<Point<dim>> &positions,
+                                const std::vector<types::particle_index> &ids,
+                                const std::vector<double> &properties)
+  {
+    const unsigned int n_properties = PointProperty<dim>::n_properties;
+    AssertDimension(ids.size(), positions.size());
+    AssertDimension(properties.size(), positions.size() * n_properties);
+    // The owner of a point is found arithmetically on the uniform grid.
     std::map<std::uint64_t, typename Triangulation<dim>::active_cell_iterator>
       owned_cells;
     for (const auto &cell : grid.get_triangulation().active_cell_iterators())
@@ -206,15 +233,12 @@ namespace mpmcd
         particle_handler.insert_particle(
           positions[i],
           reference,
-          i,
+          ids[i],
           it->second,
-          ArrayView<const double>(properties[i].data(), properties[i].size()));
+          ArrayView<const double>(properties.data() + i * n_properties,
+                                  n_properties));
       }
     particle_handler.update_cached_numbers();
-    n_initial_particles = particle_handler.n_global_particles();
-    AssertThrow(n_initial_particles > 0,
-                ExcMessage("The bodies have no material points: is 'Grid/"
-                           "Cell size' larger than the bodies?"));
   }
 
 
@@ -262,8 +286,12 @@ namespace mpmcd
     if (parameters.adaptive_time_step)
       run_steps(std::numeric_limits<unsigned int>::max());
     else
-      run_steps(static_cast<unsigned int>(
-        std::ceil(parameters.end_time / parameters.time_step - 1e-9)));
+      {
+        // A resumed run goes on from its step to the same total.
+        const unsigned int total = static_cast<unsigned int>(
+          std::ceil(parameters.end_time / parameters.time_step - 1e-9));
+        run_steps(total > step ? total - step : 0);
+      }
   }
 
 
@@ -465,7 +493,8 @@ namespace mpmcd
   void
   Simulator<dim>::run_steps(const unsigned int n_steps)
   {
-    start_wall_time = last_progress = std::chrono::steady_clock::now();
+    start_wall_time = last_progress = last_checkpoint_time =
+      std::chrono::steady_clock::now();
     if (step == 0)
       {
         prepare_output();
@@ -503,7 +532,15 @@ namespace mpmcd
         report_progress(step == last_step ||
                         (parameters.adaptive_time_step &&
                          time >= parameters.end_time * (1 - 1e-12)));
+        if (checkpoint_due())
+          write_checkpoint();
       }
+    // A run that writes checkpoints ends with one, so that it can be
+    // continued to a later end time.
+    if ((parameters.checkpoint_interval > 0 ||
+         parameters.checkpoint_wall_time_interval > 0) &&
+        last_checkpoint_step != step)
+      write_checkpoint();
     if (parameters.output_interval > 0 &&
         step % parameters.output_interval != 0)
       write_fields();

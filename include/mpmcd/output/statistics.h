@@ -1,6 +1,10 @@
 #ifndef mpmcd_output_statistics_h
 #define mpmcd_output_statistics_h
 
+#include <boost/serialization/map.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
+
 #include <map>
 #include <ostream>
 #include <string>
@@ -63,12 +67,29 @@ namespace mpmcd
     void
     write_row(std::ostream &out, const unsigned int row) const;
 
+    /**
+     * Write the statistics to or read them from a boost archive (for
+     * checkpoints).
+     */
+    template <class Archive>
+    void
+    serialize(Archive &ar, const unsigned int version);
+
   private:
     std::vector<std::string>            names;
     std::map<std::string, unsigned int> index;
     std::vector<std::vector<double>>    rows;
     std::vector<double>                 current;
   };
+
+
+
+  template <class Archive>
+  void
+  Statistics::serialize(Archive &ar, const unsigned int)
+  {
+    ar &names &index &rows &current;
+  }
 } // namespace mpmcd
 
 #endif

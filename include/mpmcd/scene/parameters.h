@@ -231,6 +231,14 @@ namespace mpmcd
     bool progress;
     /** Whether to print the timer summary. */
     bool timer_summary;
+
+    /** Steps between checkpoints ('Checkpoint/Interval'); 0 for none. */
+    unsigned int checkpoint_interval;
+    /**
+     * Wall-clock seconds between checkpoints ('Checkpoint/Wall time
+     * interval'); 0 for none.
+     */
+    double checkpoint_wall_time_interval;
   };
 
 

@@ -1,0 +1,270 @@
+#include <mpmcd/output/checkpoint.h>
+#include <mpmcd/simulator.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/map.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/utility.hpp>
+#include <boost/serialization/vector.hpp>
+
+#include <fstream>
+#include <sstream>
+
+namespace mpmcd
+{
+  template <int dim>
+  bool
+  Simulator<dim>::checkpoint_due() const
+  {
+    if (parameters.checkpoint_interval > 0 &&
+        step % parameters.checkpoint_interval == 0)
+      return true;
+    if (parameters.checkpoint_wall_time_interval > 0)
+      {
+        // Rank 0's clock decides, so that every rank agrees.
+        const double elapsed =
+          Utilities::MPI::broadcast(mpi_communicator,
+                                    std::chrono::duration<double>(
+                                      std::chrono::steady_clock::now() -
+                                      last_checkpoint_time)
+                                      .count(),
+                                    0);
+        return elapsed >= parameters.checkpoint_wall_time_interval;
+      }
+    return false;
+  }
+
+
+
+  template <int dim>
+  std::map<std::string, std::string>
+  Simulator<dim>::fixed_parameter_values() const
+  {
+    std::map<std::string, std::string> values = parameter_values(prm);
+    for (auto it = values.begin(); it != values.end();)
+      it = may_change_on_restart(it->first) ? values.erase(it) : std::next(it);
+    return values;
+  }
+
+
+
+  template <int dim>
+  template <class Archive>
+  void
+  Simulator<dim>::serialize_replicated_state(Archive &ar)
+  {
+    ar &time &dt &step &next_time_step &output_index &n_initial_particles;
+    ar &initial_box_height &newton_iterations &contact_sweeps &newton_halvings
+      &n_substeps &n_time_step_cuts &max_point_displacement;
+
+    for (auto &wall : wall_states)
+      ar &wall.point &wall.velocity;
+
+    for (auto &r : rigid_states)
+      ar &r.mass &r.inertia &r.center &r.velocity &r.angular_velocity &r
+        .acceleration &r.angular_acceleration &r.nodal_gram_inverse;
+
+    ar &energy_balance.initial_energy &energy_balance.work &energy_balance
+      .exchanged &energy_balance.relative_excess &energy_balance
+      .time &energy_balance.mass_moment &energy_balance.wall_points;
+
+    for (auto &outline : outlines)
+      {
+        std::vector<Point<dim>>            markers = outline.markers();
+        std::vector<types::particle_index> anchors = outline.anchors();
+        std::vector<Tensor<1, dim>>        offsets;
+        if (outline.has_anchors())
+          offsets = outline.offsets();
+        ar &markers &anchors &offsets;
+        if (Archive::is_loading::value)
+          {
+            outline.reinit(markers);
+            if (!anchors.empty())
+              outline.set_anchors(anchors, offsets);
+          }
+      }
+
+    // The warm start of the contact solver, keyed by (body, body or wall,
+    // node).
+    std::vector<std::uint64_t>             keys;
+    std::vector<std::pair<double, double>> forces;
+    for (const auto &[key, f] : previous_forces)
+      {
+        keys.push_back(std::get<0>(key));
+        keys.push_back(std::get<1>(key));
+        keys.push_back(std::get<2>(key));
+        forces.push_back(f);
+      }
+    ar &keys &forces;
+    if (Archive::is_loading::value)
+      {
+        previous_forces.clear();
+        for (unsigned int i = 0; i < forces.size(); ++i)
+          previous_forces[{static_cast<unsigned int>(keys[3 * i]),
+                           static_cast<unsigned int>(keys[3 * i + 1]),
+                           static_cast<NodeIndex>(keys[3 * i + 2])}] =
+            forces[i];
+      }
+
+    ar                                                  &statistics;
+    ar &particle_records &grid_records &outline_records &contact_records;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::write_checkpoint()
+  {
+    TimerOutput::Scope t(*timer, "7 checkpoint");
+    using P = PointProperty<dim>;
+
+    // The points of this rank in the order the handler holds them: id,
+    // location, properties. Concatenated over the ranks, the order of the
+    // points within each cell is the handler's, so that a restart sums in
+    // the same order.
+    std::vector<double> local;
+    local.reserve(particle_handler.n_locally_owned_particles() *
+                  (1 + dim + P::n_properties));
+    for (const auto &particle : particle_handler)
+      {
+        local.push_back(particle.get_id());
+        for (unsigned int d = 0; d < dim; ++d)
+          local.push_back(particle.get_location()[d]);
+        const auto props = particle.get_properties();
+        local.insert(local.end(), props.begin(), props.end());
+      }
+    const std::vector<std::vector<double>> all =
+      Utilities::MPI::gather(mpi_communicator, local, 0);
+
+    std::string failure;
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        std::ostringstream buffer;
+        {
+          boost::archive::binary_oarchive    ar(buffer);
+          std::map<std::string, std::string> fixed = fixed_parameter_values();
+          ar                                &fixed;
+          serialize_replicated_state(ar);
+          std::vector<double> points;
+          for (const auto &from_rank : all)
+            points.insert(points.end(), from_rank.begin(), from_rank.end());
+          ar &points;
+        }
+        try
+          {
+            write_checkpoint_file(checkpoint_filename(
+                                    parameters.output_directory),
+                                  buffer.str(),
+                                  checkpoint_interruption);
+          }
+        catch (const std::exception &e)
+          {
+            failure = error_message(e);
+          }
+      }
+    failure = Utilities::MPI::broadcast(mpi_communicator, failure, 0);
+    AssertThrow(failure.empty(), ExcMessage(failure));
+    last_checkpoint_time = std::chrono::steady_clock::now();
+    last_checkpoint_step = step;
+    if (parameters.progress)
+      pcout << "Checkpoint written at step " << step
+            << " (t = " << format_number(time)
+            << " s): " << checkpoint_filename(parameters.output_directory)
+            << std::endl;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::resume(const std::string &directory)
+  {
+    using P                = PointProperty<dim>;
+    const std::string file = checkpoint_filename(directory);
+    // Every rank reads the file: all of them fail, or none.
+    const std::string   payload = read_checkpoint_file(file);
+    std::vector<double> points;
+    try
+      {
+        std::istringstream                       in(payload);
+        boost::archive::binary_iarchive          ar(in);
+        std::map<std::string, std::string>       saved;
+        ar                                      &saved;
+        const std::map<std::string, std::string> now = fixed_parameter_values();
+        for (const auto &[path, value] : now)
+          {
+            const auto it = saved.find(path);
+            AssertThrow(it != saved.end() && it->second == value,
+                        ExcMessage(
+                          "Cannot resume from '" + file + "': parameter '" +
+                          path + "' is '" + value + "' now but was '" +
+                          (it == saved.end() ? std::string("(not set)") :
+                                               it->second) +
+                          "' in the run that wrote the checkpoint. A restart "
+                          "must not change it; only 'Time/End time', "
+                          "'Output/...' and 'Checkpoint/...' may differ."));
+          }
+        serialize_replicated_state(ar);
+        ar &points;
+      }
+    catch (const boost::archive::archive_exception &e)
+      {
+        AssertThrow(false,
+                    ExcMessage("Cannot resume: the checkpoint '" + file +
+                               "' cannot be read (" + e.what() +
+                               "); was it written by another version of "
+                               "mpmcd?"));
+      }
+
+    const unsigned int per_point = 1 + dim + P::n_properties;
+    AssertThrow(points.size() % per_point == 0 &&
+                  points.size() / per_point == n_initial_particles,
+                ExcMessage("Cannot resume: the checkpoint '" + file +
+                           "' holds a different number of material points "
+                           "than the scene."));
+    const std::size_t                  n = points.size() / per_point;
+    std::vector<Point<dim>>            positions(n);
+    std::vector<types::particle_index> ids(n);
+    std::vector<double>                properties(n * P::n_properties);
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        const double *entry = points.data() + i * per_point;
+        ids[i]              = static_cast<types::particle_index>(entry[0]);
+        for (unsigned int d = 0; d < dim; ++d)
+          positions[i][d] = entry[1 + d];
+        std::copy(entry + 1 + dim,
+                  entry + per_point,
+                  properties.begin() + i * P::n_properties);
+      }
+    particle_handler.clear();
+    insert_points(positions, ids, properties);
+    AssertThrow(particle_handler.n_global_particles() == n,
+                ExcMessage("Cannot resume: some material points of '" + file +
+                           "' lie outside the grid."));
+    last_checkpoint_step = step;
+
+    // The output goes on from the checkpoint's step: statistics.csv holds
+    // its rows up to there.
+    prepare_output();
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        const std::string filename =
+          parameters.output_directory + "/statistics.csv";
+        std::ofstream out(filename);
+        statistics.write_header(out);
+        for (unsigned int r = 0; r < statistics.n_rows(); ++r)
+          statistics.write_row(out, r);
+        AssertThrow(out.good(), ExcMessage("Cannot write '" + filename + "'."));
+      }
+    pcout << "Resumed from " << file << " at step " << step
+          << " (t = " << format_number(time) << " s)." << std::endl;
+  }
+
+
+
+  template class Simulator<2>;
+} // namespace mpmcd
