@@ -6,6 +6,8 @@ build_dir="${BUILD_DIR:-$top/build}"
 build_type="${BUILD_TYPE:-Release}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
+# Ranks that wait yield the core (the suite runs two tests at a time).
+export OMPI_MCA_mpi_yield_when_idle=1
 
 mpmcd_build() {
   "$top/scripts/setup"

@@ -176,8 +176,10 @@ namespace mpmcd_tests
    * The largest relative difference between the statistics @p a and
    * @p b over every column of every row (columns ending in "_omega", round-off
    * in symmetric scenes, count only above an absolute 1e-6 rad/s; others
-   * above 1e-14), naming the column and row in @p worst; whether the Newton
-   * iterations agree in every row in @p same_newton.
+   * above 1e-14; energy_excess, already a fraction of the energy exchanged
+   * and 0 to round-off in a conservative step, by its absolute difference),
+   * naming the column and row in @p worst; whether the Newton iterations
+   * agree in every row in @p same_newton.
    */
   inline double
   compare_statistics(const mpmcd::Statistics &a,
@@ -192,7 +194,8 @@ namespace mpmcd_tests
         for (const auto &name : a.column_names())
           {
             const double x = a.get(name, r), y = b.get(name, r);
-            const double scale = std::max(std::abs(x), 1e-30);
+            const double scale =
+              name == "energy_excess" ? 1. : std::max(std::abs(x), 1e-30);
             const double floor =
               name.find("_omega") != std::string::npos ? 1e-6 : 1e-14;
             if ((std::abs(x) > floor || std::abs(y) > floor) &&

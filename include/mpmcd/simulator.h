@@ -337,6 +337,21 @@ namespace mpmcd
     write_checkpoint();
 
     /**
+     * Number of times the grid has been repartitioned among the ranks
+     * ('Load balance/...'), the first partition by weight included.
+     */
+    unsigned int
+    n_repartitions() const;
+
+    /**
+     * The imbalance of the current partition: the largest rank's weight
+     * (its cells plus 'Load balance/Point weight' per material point) over
+     * the mean; 1 on one rank.
+     */
+    double
+    load_imbalance() const;
+
+    /**
      * For tests: if set, called on rank 0 in the middle of writing a
      * checkpoint file (half of it written, the last one untouched).
      */
@@ -376,6 +391,26 @@ namespace mpmcd
     insert_points(const std::vector<Point<dim>>            &positions,
                   const std::vector<types::particle_index> &ids,
                   const std::vector<double>                &properties);
+    /** @} */
+
+    // ---------------------------------------------------------------------
+    /** @name Load balance */
+    /** @{ */
+
+    /**
+     * Repartition the grid's cells among the ranks by the weights of their
+     * material points, if 'Load balance/...' asks for it: always when
+     * @p initial (after seeding or resuming), else when the imbalance
+     * exceeds the threshold at a check. The points travel with their cells.
+     */
+    void
+    balance_load(const bool initial);
+
+    /**
+     * Repartition the cells with the weights in partition_weights.
+     */
+    void
+    repartition();
     /** @} */
 
     // ---------------------------------------------------------------------
@@ -887,6 +922,14 @@ namespace mpmcd
     std::chrono::steady_clock::time_point last_checkpoint_time;
     /** The step of the last checkpoint written or resumed from. */
     unsigned int last_checkpoint_step = 0;
+    /**
+     * The weight of every cell of the grid (by BackgroundGrid::cell_index())
+     * in the last partition; empty before the first. Kept in checkpoints, so
+     * that a restart on as many ranks partitions the grid the same way.
+     */
+    std::vector<unsigned int> partition_weights;
+    /** Repartitions so far. */
+    unsigned int repartitions = 0;
     /** @} */
   };
 } // namespace mpmcd

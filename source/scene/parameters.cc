@@ -670,6 +670,32 @@ namespace mpmcd
                         "With 'Interval' as well, whichever comes first.");
     }
     prm.leave_subsection();
+
+    prm.enter_subsection("Load balance");
+    {
+      prm.declare_entry(
+        "Imbalance threshold",
+        "1.1",
+        Patterns::Double(0),
+        "On several ranks, the grid's cells are partitioned by weight: an "
+        "empty cell weighs 1, each material point in it 'Point weight'. "
+        "The partition is made once the points are seeded and remade "
+        "whenever the largest rank's weight exceeds this multiple of the "
+        "mean (checked every 'Interval' steps); the material points travel "
+        "with their cells. 0 keeps the partition of the cells alone, made "
+        "once at the start (every cell weighs the same). The partition "
+        "changes the order of sums over the ranks only (round-off).");
+      prm.declare_entry("Point weight",
+                        "100",
+                        Patterns::Integer(0),
+                        "Weight of a material point relative to an empty "
+                        "cell; the cost of a step follows the points.");
+      prm.declare_entry("Interval",
+                        "10",
+                        Patterns::Integer(1),
+                        "Steps between checks of the imbalance.");
+    }
+    prm.leave_subsection();
   }
 
 
@@ -988,6 +1014,17 @@ namespace mpmcd
     checkpoint_interval           = prm.get_integer("Interval");
     checkpoint_wall_time_interval = prm.get_double("Wall time interval");
     prm.leave_subsection();
+
+    prm.enter_subsection("Load balance");
+    imbalance_threshold   = prm.get_double("Imbalance threshold");
+    point_weight          = prm.get_integer("Point weight");
+    load_balance_interval = prm.get_integer("Interval");
+    prm.leave_subsection();
+    require(imbalance_threshold == 0 || imbalance_threshold >= 1,
+            "Parameter 'Load balance/Imbalance threshold' must be 0 (never "
+            "repartition) or at least 1 (the largest rank's weight over the "
+            "mean), not " +
+              format_number(imbalance_threshold) + ".");
     require(!output_directory.empty(),
             "Parameter 'Output/Directory' must not be empty.");
   }

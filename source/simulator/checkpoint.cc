@@ -242,6 +242,16 @@ namespace mpmcd
       }
     particle_handler.clear();
     insert_points(positions, ids, properties);
+    // The partition of the run that wrote the checkpoint (on as many ranks
+    // the same one), else a partition by the points.
+    if (!partition_weights.empty() &&
+        Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
+      {
+        repartition();
+        --repartitions;
+      }
+    else
+      balance_load(true);
     AssertThrow(particle_handler.n_global_particles() == n,
                 ExcMessage("Cannot resume: some material points of '" + file +
                            "' lie outside the grid."));

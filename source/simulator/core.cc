@@ -46,7 +46,18 @@ namespace mpmcd
     , output_index(0)
   {
     validate_scene();
+    // The partition by weight: each cell weighs what partition_weights says
+    // (every cell the same before the first partition).
+    grid.get_triangulation().signals.weight.connect(
+      [this](const typename Triangulation<dim>::cell_iterator &cell,
+             const typename Triangulation<dim>::CellStatus) -> unsigned int {
+        return partition_weights.empty() ?
+                 1 :
+                 partition_weights[grid.cell_index(
+                   grid.cell_coordinates(cell->center()))];
+      });
     seed_bodies();
+    balance_load(true);
     initialize_rigid_bodies();
     for (const auto &wall : parameters.walls)
       wall_states.push_back({wall.point,
@@ -532,6 +543,9 @@ namespace mpmcd
         report_progress(step == last_step ||
                         (parameters.adaptive_time_step &&
                          time >= parameters.end_time * (1 - 1e-12)));
+        // Before the checkpoint, so that it holds the partition's weights.
+        if (step % parameters.load_balance_interval == 0)
+          balance_load(false);
         if (checkpoint_due())
           write_checkpoint();
       }

@@ -239,6 +239,19 @@ namespace mpmcd
      * interval'); 0 for none.
      */
     double checkpoint_wall_time_interval;
+
+    /**
+     * Weight of a material point relative to an empty cell in the partition
+     * of the grid ('Load balance/Point weight').
+     */
+    unsigned int point_weight;
+    /**
+     * Imbalance (largest rank's weight over the mean) above which the grid
+     * is repartitioned ('Load balance/Imbalance threshold'); 0 for never.
+     */
+    double imbalance_threshold;
+    /** Steps between checks of the imbalance ('Load balance/Interval'). */
+    unsigned int load_balance_interval;
   };
 
 
