@@ -11,6 +11,7 @@
 #include <mpmcd/time_integration/newton_monitor.h>
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/timer.h>
 
@@ -881,8 +882,19 @@ namespace mpmcd
     std::vector<std::pair<double, std::string>> grid_records;
     std::vector<std::pair<double, std::string>> outline_records;
     std::vector<std::pair<double, std::string>> contact_records;
-    std::chrono::steady_clock::time_point       start_wall_time;
-    std::chrono::steady_clock::time_point       last_progress;
+    /**
+     * The XDMF time series of the particle, grid and contact clouds written
+     * with 'Output/Format = hdf5' (one entry per output, on every rank);
+     * saved in checkpoints, so that a restarted run's .xdmf files still list
+     * the outputs before the restart.
+     */
+    std::vector<XDMFEntry> particle_xdmf_entries;
+    /** See particle_xdmf_entries. */
+    std::vector<XDMFEntry> grid_xdmf_entries;
+    /** See particle_xdmf_entries. */
+    std::vector<XDMFEntry>                contact_xdmf_entries;
+    std::chrono::steady_clock::time_point start_wall_time;
+    std::chrono::steady_clock::time_point last_progress;
     /** When the last checkpoint was written (or the run started). */
     std::chrono::steady_clock::time_point last_checkpoint_time;
     /** The step of the last checkpoint written or resumed from. */

@@ -2,6 +2,9 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/utility.hpp>
+
 #include <fstream>
 #include <iomanip>
 
@@ -125,6 +128,88 @@ namespace mpmcd
         this->write_pvtu_record(record, pieces);
       }
     return stem + ".pvtu";
+  }
+
+
+
+  template <int dim>
+  void
+  PointOutput<dim>::write_hdf5(const std::string      &directory,
+                               const std::string      &base,
+                               const unsigned int      index,
+                               const double            time,
+                               std::vector<XDMFEntry> &entries,
+                               const MPI_Comm          mpi_communicator) const
+  {
+    // deal.II 9.4's write_hdf5_parallel() fails on a rank without patches
+    // (it passes HDF5 no buffer), and its write_xdmf_file() reads the first
+    // patch on rank 0. So the ranks that hold points write the file on a
+    // communicator of their own, and the lowest of them, which has
+    // patches, writes the .xdmf file and hands the new entry to the others.
+    for (const auto &field : fields)
+      AssertThrow(field.second <= 3,
+                  ExcMessage("The HDF5 output cannot write the field '" +
+                             field.first + "' of " +
+                             std::to_string(field.second) +
+                             " components: deal.II's XDMF writer keeps at "
+                             "most three. Write its components as scalars."));
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const bool         have_points = !patches.empty();
+    const unsigned int writer =
+      Utilities::MPI::min(have_points ? rank : numbers::invalid_unsigned_int,
+                          mpi_communicator);
+    if (writer == numbers::invalid_unsigned_int)
+      return;
+
+    const std::string h5_name =
+      base + "-" + Utilities::int_to_string(index, 5) + ".h5";
+    MPI_Comm  writers;
+    const int ierr = MPI_Comm_split(mpi_communicator,
+                                    have_points ? 0 : MPI_UNDEFINED,
+                                    rank,
+                                    &writers);
+    AssertThrowMPI(ierr);
+    // The entry, and what went wrong on the writers (empty: nothing).
+    std::pair<XDMFEntry, std::string> result;
+    if (have_points)
+      {
+        try
+          {
+            // Every point is written, also where two coincide (the nodes of
+            // two bodies at one grid node).
+            DataOutBase::DataOutFilter filter(
+              DataOutBase::DataOutFilterFlags(false, true));
+            this->write_filtered_data(filter);
+            this->write_hdf5_parallel(filter,
+                                      directory + "/" + h5_name,
+                                      writers);
+            result.first =
+              this->create_xdmf_entry(filter, h5_name, time, writers);
+            if (rank == writer)
+              {
+                std::vector<XDMFEntry> all = entries;
+                all.push_back(result.first);
+                const std::string xdmf_name = directory + "/" + base + ".xdmf";
+                this->write_xdmf_file(all, xdmf_name, MPI_COMM_SELF);
+                AssertThrow(std::ifstream(xdmf_name).good(),
+                            ExcMessage("Cannot write '" + xdmf_name + "'."));
+              }
+          }
+        catch (const std::exception &)
+          {
+            result.second = "failed";
+          }
+        // A failure on any writer is reported by all ranks.
+        if (Utilities::MPI::max(result.second.empty() ? 0 : 1, writers) > 0)
+          result.second = "Cannot write the HDF5 output '" + directory + "/" +
+                          h5_name + "' or '" + directory + "/" + base +
+                          ".xdmf': is the output directory writable?";
+        Utilities::MPI::free_communicator(writers);
+      }
+    result = Utilities::MPI::broadcast(mpi_communicator, result, writer);
+    AssertThrow(result.second.empty(), ExcMessage(result.second));
+    entries.push_back(result.first);
   }
 
 

@@ -636,6 +636,20 @@ namespace mpmcd
                         Patterns::Integer(0),
                         "Steps between field outputs (ParaView files); 0 "
                         "for none.");
+      prm.declare_entry(
+        "Format",
+        "vtu",
+        Patterns::Selection("vtu|hdf5"),
+        "File format of the particle, grid and contact point clouds. vtu: "
+        "every rank writes its piece NAME-NNNNN.RANK.vtu, rank 0 the "
+        "NAME-NNNNN.pvtu record and the time series NAME.pvd. hdf5: all "
+        "ranks write one file NAME-NNNNN.h5 per output together (parallel "
+        "HDF5), and NAME.xdmf lists every output so far with its time "
+        "(open it in ParaView with the XDMF reader); the stress goes out "
+        "as its components stress_xx, stress_xy, ...; an output without "
+        "contacts adds no contacts file. NAME is particles, grid or "
+        "contacts. The body outlines are small and written by rank "
+        "0 as outlines-NNNNN.vtu with outlines.pvd in both formats.");
       prm.declare_entry("Progress",
                         "true",
                         Patterns::Bool(),
@@ -980,6 +994,7 @@ namespace mpmcd
     prm.enter_subsection("Output");
     output_directory = prm.get("Directory");
     output_interval  = prm.get_integer("Interval");
+    output_format    = prm.get("Format");
     progress         = prm.get_bool("Progress");
     timer_summary    = prm.get_bool("Timer summary");
     prm.leave_subsection();

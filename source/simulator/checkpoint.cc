@@ -111,6 +111,7 @@ namespace mpmcd
 
     ar                                                  &statistics;
     ar &particle_records &grid_records &outline_records &contact_records;
+    ar &particle_xdmf_entries &grid_xdmf_entries        &contact_xdmf_entries;
   }
 
 

@@ -272,13 +272,25 @@ namespace mpmcd
     using P                = PointProperty<dim>;
     const std::string &dir = parameters.output_directory;
 
+    const bool hdf5 = parameters.output_format == "hdf5";
+
+    // deal.II 9.4's HDF5 writer keeps at most three components of a field,
+    // so there the stress goes out as its dim*dim components stress_xx,
+    // stress_xy, ... (in the order of the tensor's rows).
+    std::vector<typename PointOutput<dim>::Field> particle_fields = {
+      {"body_id", 1}, {"velocity", dim}};
+    if (hdf5)
+      for (unsigned int d = 0; d < dim; ++d)
+        for (unsigned int e = 0; e < dim; ++e)
+          particle_fields.emplace_back(std::string("stress_") + "xyz"[d] +
+                                         "xyz"[e],
+                                       1);
+    else
+      particle_fields.emplace_back("stress", dim * dim);
+    particle_fields.insert(particle_fields.end(),
+                           {{"von_mises", 1}, {"J", 1}, {"mass", 1}});
     PointOutput<dim> points;
-    points.reinit({{"body_id", 1},
-                   {"velocity", dim},
-                   {"stress", dim * dim},
-                   {"von_mises", 1},
-                   {"J", 1},
-                   {"mass", 1}});
+    points.reinit(particle_fields);
     for (const auto &particle : particle_handler)
       {
         const auto          props = particle.get_properties();
@@ -305,8 +317,16 @@ namespace mpmcd
         data.push_back(props[P::mass]);
         points.add_point(particle.get_location(), data);
       }
-    particle_records.emplace_back(
-      time, points.write(dir, "particles", output_index, mpi_communicator));
+    if (hdf5)
+      points.write_hdf5(dir,
+                        "particles",
+                        output_index,
+                        time,
+                        particle_xdmf_entries,
+                        mpi_communicator);
+    else
+      particle_records.emplace_back(
+        time, points.write(dir, "particles", output_index, mpi_communicator));
 
     // The nodes of each body's own mesh; each rank writes the nodes whose
     // dofs it owns.
@@ -356,8 +376,12 @@ namespace mpmcd
                             data);
           }
       }
-    grid_records.emplace_back(
-      time, nodes.write(dir, "grid", output_index, mpi_communicator));
+    if (hdf5)
+      nodes.write_hdf5(
+        dir, "grid", output_index, time, grid_xdmf_entries, mpi_communicator);
+    else
+      grid_records.emplace_back(
+        time, nodes.write(dir, "grid", output_index, mpi_communicator));
 
     // The contact points of the step (the same on every rank; rank 0
     // writes them): forces, gap and status (0 open, 1 sticking, 2 sliding).
@@ -398,9 +422,17 @@ namespace mpmcd
                                        0.);
           contact_points.add_point(contact.location, data);
         }
-    contact_records.emplace_back(
-      time,
-      contact_points.write(dir, "contacts", output_index, mpi_communicator));
+    if (hdf5)
+      contact_points.write_hdf5(dir,
+                                "contacts",
+                                output_index,
+                                time,
+                                contact_xdmf_entries,
+                                mpi_communicator);
+    else
+      contact_records.emplace_back(
+        time,
+        contact_points.write(dir, "contacts", output_index, mpi_communicator));
 
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
@@ -411,10 +443,15 @@ namespace mpmcd
           "outlines-" + Utilities::int_to_string(output_index, 5) + ".vtu";
         write_outlines(dir + "/" + name, lines);
         outline_records.emplace_back(time, name);
-        write_pvd(dir + "/particles.pvd", particle_records);
-        write_pvd(dir + "/grid.pvd", grid_records);
+        // The outlines are .vtu files in either format; the clouds'
+        // records only list their .pvtu files ('Output/Format = vtu').
         write_pvd(dir + "/outlines.pvd", outline_records);
-        write_pvd(dir + "/contacts.pvd", contact_records);
+        if (!hdf5)
+          {
+            write_pvd(dir + "/particles.pvd", particle_records);
+            write_pvd(dir + "/grid.pvd", grid_records);
+            write_pvd(dir + "/contacts.pvd", contact_records);
+          }
       }
     if (fields.size() > 1)
       write_body_table();

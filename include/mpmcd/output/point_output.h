@@ -16,7 +16,8 @@ namespace mpmcd
   /**
    * A cloud of points with data (material points, or the nodes of the
    * bodies' meshes), written by each rank as one piece of a parallel VTU
-   * file through deal.II's DataOutInterface.
+   * file, or by all ranks into one HDF5 file with an XDMF time series,
+   * through deal.II's DataOutInterface.
    */
   template <int dim>
   class PointOutput : public DataOutInterface<0, dim>
@@ -50,6 +51,24 @@ namespace mpmcd
           const std::string &base,
           const unsigned int index,
           const MPI_Comm     mpi_communicator) const;
+
+    /**
+     * Write the points of all ranks into the one file
+     * `<directory>/<base>-NNNNN.h5` (parallel HDF5; the ranks that hold
+     * points write together), append its entry for @p time to the time
+     * series @p entries and rewrite `<directory>/<base>.xdmf` with all of
+     * them. Collective over @p mpi_communicator; @p entries must be the same
+     * on every rank and stay so. A cloud without points on any rank (no
+     * contacts) writes no file and adds no entry. Every field must have at
+     * most three components (a vector of dim < 3 is padded with zeros).
+     */
+    void
+    write_hdf5(const std::string      &directory,
+               const std::string      &base,
+               const unsigned int      index,
+               const double            time,
+               std::vector<XDMFEntry> &entries,
+               const MPI_Comm          mpi_communicator) const;
 
   protected:
     const std::vector<DataOutBase::Patch<0, dim>> &

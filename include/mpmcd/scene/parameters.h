@@ -227,6 +227,12 @@ namespace mpmcd
     std::string output_directory;
     /** Steps between field outputs; 0 for none. */
     unsigned int output_interval;
+    /**
+     * The file format of the point clouds ('Output/Format'): "vtu" (one
+     * .vtu piece per rank, .pvtu and .pvd records) or "hdf5" (one .h5 file
+     * per output written by all ranks, an .xdmf time series).
+     */
+    std::string output_format;
     /** Whether to print a progress line. */
     bool progress;
     /** Whether to print the timer summary. */
