@@ -6,7 +6,7 @@
 // refused as incomplete; the run resumed from the directory continues from
 // step 4, rewrites statistics.csv (which the child had written up to step 8)
 // with its rows up to there, and reaches step 12 equal to an uninterrupted
-// run of 12 steps to a relative 1e-12.
+// run of 12 steps to a relative 1e-12. Then the wall-clock trigger.
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -92,4 +92,26 @@ main(int argc, char *argv[])
                    simulator.get_statistics());
   check("statistics.csv holds the rows of steps 0 to 12 once",
         rows_in_csv() == K + 1);
+
+  // The wall-clock trigger: a checkpoint whenever 'Checkpoint/Wall time
+  // interval' has passed since the last one, and one at the end of a run.
+  for (const std::string interval : {"1e-9", "1e4"})
+    {
+      ParameterHandler     prm_w;
+      mpmcd::Parameters<2> parameters_w;
+      read_restart_scene(scene,
+                         "wall-time",
+                         0,
+                         prm_w,
+                         parameters_w,
+                         {{"Checkpoint/Wall time interval", interval}});
+      mpmcd::Simulator<2> run(parameters_w, prm_w, MPI_COMM_WORLD);
+      unsigned int        n_written = 0;
+      run.checkpoint_interruption   = [&]() { ++n_written; };
+      run.run_steps(3);
+      deallog << "Wall time interval " << interval
+              << " s, 3 steps: " << n_written << " checkpoint(s)" << std::endl;
+      check("  as many as expected (3 with 1e-9 s, the final one with 1e4 s)",
+            n_written == (interval == "1e-9" ? 3u : 1u));
+    }
 }
