@@ -650,6 +650,16 @@ namespace mpmcd
         "contacts adds no contacts file. NAME is particles, grid or "
         "contacts. The body outlines are small and written by rank "
         "0 as outlines-NNNNN.vtu with outlines.pvd in both formats.");
+      prm.declare_entry(
+        "Fields",
+        "particles, grid, contacts, outlines, bodies",
+        Patterns::MultipleSelection("particles|grid|contacts|outlines|bodies"),
+        "What each field output (every 'Interval' steps) writes: particles "
+        "(the material points and their fields), grid (each body's nodes: "
+        "mass, velocity, contact force and status), contacts (the step's "
+        "contact points and forces), outlines (each body's outline), "
+        "bodies (the table bodies-NNNNN.csv, with several bodies). Leave "
+        "out what is not needed: each costs time and disk at every output.");
       prm.declare_entry("Progress",
                         "true",
                         Patterns::Bool(),
@@ -1020,9 +1030,11 @@ namespace mpmcd
     prm.enter_subsection("Output");
     output_directory = prm.get("Directory");
     output_interval  = prm.get_integer("Interval");
-    output_format    = prm.get("Format");
-    progress         = prm.get_bool("Progress");
-    timer_summary    = prm.get_bool("Timer summary");
+    for (const auto &field : Utilities::split_string_list(prm.get("Fields")))
+      output_fields.insert(field);
+    output_format = prm.get("Format");
+    progress      = prm.get_bool("Progress");
+    timer_summary = prm.get_bool("Timer summary");
     prm.leave_subsection();
 
     prm.enter_subsection("Checkpoint");

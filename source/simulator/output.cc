@@ -274,186 +274,213 @@ namespace mpmcd
 
     const bool hdf5 = parameters.output_format == "hdf5";
 
-    // deal.II 9.4's HDF5 writer keeps at most three components of a field,
-    // so there the stress goes out as its dim*dim components stress_xx,
-    // stress_xy, ... (in the order of the tensor's rows).
-    std::vector<typename PointOutput<dim>::Field> particle_fields = {
-      {"body_id", 1}, {"velocity", dim}};
-    if (hdf5)
-      for (unsigned int d = 0; d < dim; ++d)
-        for (unsigned int e = 0; e < dim; ++e)
-          particle_fields.emplace_back(std::string("stress_") + "xyz"[d] +
-                                         "xyz"[e],
-                                       1);
-    else
-      particle_fields.emplace_back("stress", dim * dim);
-    particle_fields.insert(particle_fields.end(),
-                           {{"von_mises", 1}, {"J", 1}, {"mass", 1}});
-    PointOutput<dim> points;
-    points.reinit(particle_fields);
-    for (const auto &particle : particle_handler)
+    if (parameters.output_fields.count("particles") > 0)
       {
-        const auto          props = particle.get_properties();
-        const unsigned int  b = static_cast<unsigned int>(props[P::body_id]);
-        std::vector<double> data;
-        data.push_back(b);
-        for (unsigned int d = 0; d < dim; ++d)
-          data.push_back(props[P::velocity + d]);
-        SymmetricTensor<2, dim> stress;
-        for (unsigned int k = 0;
-             k < SymmetricTensor<2, dim>::n_independent_components;
-             ++k)
-          stress.access_raw_entry(k) = props[P::stress + k];
-        for (unsigned int d = 0; d < dim; ++d)
-          for (unsigned int e = 0; e < dim; ++e)
-            data.push_back(stress[d][e]);
-        Tensor<2, dim> F;
-        for (unsigned int d = 0; d < dim; ++d)
-          for (unsigned int e = 0; e < dim; ++e)
-            F[d][e] = props[P::deformation_gradient + d * dim + e];
-        data.push_back(
-          parameters.bodies[b].material->von_mises_stress(stress, F));
-        data.push_back(props[P::volume] / props[P::initial_volume]);
-        data.push_back(props[P::mass]);
-        points.add_point(particle.get_location(), data);
-      }
-    if (hdf5)
-      points.write_hdf5(dir,
-                        "particles",
-                        output_index,
-                        time,
-                        particle_xdmf_entries,
-                        mpi_communicator);
-    else
-      particle_records.emplace_back(
-        time, points.write(dir, "particles", output_index, mpi_communicator));
-
-    // The nodes of each body's own mesh; each rank writes the nodes whose
-    // dofs it owns.
-    // Per node, the status of the contacts that act on it: -1 none, 0 open,
-    // 1 sticking, 2 sliding (the highest of several).
-    const bool have_status = contact_forces.size() == 2 * contacts.size() &&
-                             contact_problem.n_contacts() == contacts.size();
-    std::vector<std::vector<double>> node_status(fields.size());
-    for (unsigned int b = 0; b < fields.size(); ++b)
-      node_status[b].assign(fields[b].dofs.n_nodes(), -1.);
-    for (unsigned int c = 0; c < contacts.size(); ++c)
-      {
-        const double status =
-          have_status ? static_cast<double>(
-                          contact_status(contact_problem, contact_forces, c)) :
-                        0.;
-        for (const auto &[k, w] : contacts[c].nodes_a)
-          node_status[contacts[c].body_a][k] =
-            std::max(node_status[contacts[c].body_a][k], status);
-        for (const auto &[k, w] : contacts[c].nodes_b)
-          node_status[contacts[c].body_b][k] =
-            std::max(node_status[contacts[c].body_b][k], status);
-      }
-
-    PointOutput<dim> nodes;
-    nodes.reinit({{"body_id", 1},
-                  {"mass", 1},
-                  {"velocity", dim},
-                  {"contact_force", dim},
-                  {"contact_status", 1}});
-    for (unsigned int b = 0; b < fields.size(); ++b)
-      {
-        const BodyField<dim> &field = fields[b];
-        for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
-          {
-            if (!field.dofs.locally_owned_dofs().is_element(k * dim))
-              continue;
-            std::vector<double> data = {double(b), field.mass[k * dim]};
-            for (unsigned int d = 0; d < dim; ++d)
-              data.push_back(field.velocity[k * dim + d]);
-            for (unsigned int d = 0; d < dim; ++d)
-              data.push_back(field.contact_force.size() > 0 ?
-                               field.contact_force[k * dim + d] :
-                               0.);
-            data.push_back(node_status[b][k]);
-            nodes.add_point(grid.node_location(field.dofs.global_node(k)),
-                            data);
-          }
-      }
-    if (hdf5)
-      nodes.write_hdf5(
-        dir, "grid", output_index, time, grid_xdmf_entries, mpi_communicator);
-    else
-      grid_records.emplace_back(
-        time, nodes.write(dir, "grid", output_index, mpi_communicator));
-
-    // The contact points of the step (the same on every rank; rank 0
-    // writes them): forces, gap and status (0 open, 1 sticking, 2 sliding).
-    PointOutput<dim> contact_points;
-    contact_points.reinit({{"body_a", 1},
-                           {"body_b", 1},
-                           {"wall", 1},
-                           {"normal", dim},
-                           {"force", dim},
-                           {"normal_force", 1},
-                           {"tangential_force", 1},
-                           {"gap", 1},
-                           {"status", 1}});
-    const bool have_forces = contact_forces.size() == 2 * contacts.size() &&
-                             contact_problem.n_contacts() == contacts.size();
-    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      for (unsigned int c = 0; c < contacts.size(); ++c)
-        {
-          const ContactPoint<dim> &contact = contacts[c];
-          const double fn = have_forces ? contact_forces[2 * c] : 0.;
-          const double ft = have_forces ? contact_forces[2 * c + 1] : 0.;
-          const auto   id = [](const unsigned int i) {
-            return i == numbers::invalid_unsigned_int ? -1. : double(i);
-          };
-          std::vector<double> data = {id(contact.body_a),
-                                      id(contact.body_b),
-                                      id(contact.wall)};
+        // deal.II 9.4's HDF5 writer keeps at most three components of a field,
+        // so there the stress goes out as its dim*dim components stress_xx,
+        // stress_xy, ... (in the order of the tensor's rows).
+        std::vector<typename PointOutput<dim>::Field> particle_fields = {
+          {"body_id", 1}, {"velocity", dim}};
+        if (hdf5)
           for (unsigned int d = 0; d < dim; ++d)
-            data.push_back(contact.normal[d]);
-          const Tensor<1, dim> f = fn * contact.normal + ft * contact.tangent;
-          for (unsigned int d = 0; d < dim; ++d)
-            data.push_back(f[d]);
-          data.push_back(fn);
-          data.push_back(ft);
-          data.push_back(contact.gap);
-          data.push_back(have_forces ? static_cast<double>(contact_status(
-                                         contact_problem, contact_forces, c)) :
-                                       0.);
-          contact_points.add_point(contact.location, data);
-        }
-    if (hdf5)
-      contact_points.write_hdf5(dir,
-                                "contacts",
-                                output_index,
-                                time,
-                                contact_xdmf_entries,
-                                mpi_communicator);
-    else
-      contact_records.emplace_back(
-        time,
-        contact_points.write(dir, "contacts", output_index, mpi_communicator));
+            for (unsigned int e = 0; e < dim; ++e)
+              particle_fields.emplace_back(std::string("stress_") + "xyz"[d] +
+                                             "xyz"[e],
+                                           1);
+        else
+          particle_fields.emplace_back("stress", dim * dim);
+        particle_fields.insert(particle_fields.end(),
+                               {{"von_mises", 1}, {"J", 1}, {"mass", 1}});
+        PointOutput<dim> points;
+        points.reinit(particle_fields);
+        for (const auto &particle : particle_handler)
+          {
+            const auto         props = particle.get_properties();
+            const unsigned int b = static_cast<unsigned int>(props[P::body_id]);
+            std::vector<double> data;
+            data.push_back(b);
+            for (unsigned int d = 0; d < dim; ++d)
+              data.push_back(props[P::velocity + d]);
+            SymmetricTensor<2, dim> stress;
+            for (unsigned int k = 0;
+                 k < SymmetricTensor<2, dim>::n_independent_components;
+                 ++k)
+              stress.access_raw_entry(k) = props[P::stress + k];
+            for (unsigned int d = 0; d < dim; ++d)
+              for (unsigned int e = 0; e < dim; ++e)
+                data.push_back(stress[d][e]);
+            Tensor<2, dim> F;
+            for (unsigned int d = 0; d < dim; ++d)
+              for (unsigned int e = 0; e < dim; ++e)
+                F[d][e] = props[P::deformation_gradient + d * dim + e];
+            data.push_back(
+              parameters.bodies[b].material->von_mises_stress(stress, F));
+            data.push_back(props[P::volume] / props[P::initial_volume]);
+            data.push_back(props[P::mass]);
+            points.add_point(particle.get_location(), data);
+          }
+        if (hdf5)
+          points.write_hdf5(dir,
+                            "particles",
+                            output_index,
+                            time,
+                            particle_xdmf_entries,
+                            mpi_communicator);
+        else
+          particle_records.emplace_back(
+            time,
+            points.write(dir, "particles", output_index, mpi_communicator));
+      }
 
+    if (parameters.output_fields.count("grid") > 0)
+      {
+        // The nodes of each body's own mesh; each rank writes the nodes whose
+        // dofs it owns.
+        // Per node, the status of the contacts that act on it: -1 none, 0 open,
+        // 1 sticking, 2 sliding (the highest of several).
+        const bool have_status =
+          contact_forces.size() == 2 * contacts.size() &&
+          contact_problem.n_contacts() == contacts.size();
+        std::vector<std::vector<double>> node_status(fields.size());
+        for (unsigned int b = 0; b < fields.size(); ++b)
+          node_status[b].assign(fields[b].dofs.n_nodes(), -1.);
+        for (unsigned int c = 0; c < contacts.size(); ++c)
+          {
+            const double status =
+              have_status ?
+                static_cast<double>(
+                  contact_status(contact_problem, contact_forces, c)) :
+                0.;
+            for (const auto &[k, w] : contacts[c].nodes_a)
+              node_status[contacts[c].body_a][k] =
+                std::max(node_status[contacts[c].body_a][k], status);
+            for (const auto &[k, w] : contacts[c].nodes_b)
+              node_status[contacts[c].body_b][k] =
+                std::max(node_status[contacts[c].body_b][k], status);
+          }
+
+        PointOutput<dim> nodes;
+        nodes.reinit({{"body_id", 1},
+                      {"mass", 1},
+                      {"velocity", dim},
+                      {"contact_force", dim},
+                      {"contact_status", 1}});
+        for (unsigned int b = 0; b < fields.size(); ++b)
+          {
+            const BodyField<dim> &field = fields[b];
+            for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
+              {
+                if (!field.dofs.locally_owned_dofs().is_element(k * dim))
+                  continue;
+                std::vector<double> data = {double(b), field.mass[k * dim]};
+                for (unsigned int d = 0; d < dim; ++d)
+                  data.push_back(field.velocity[k * dim + d]);
+                for (unsigned int d = 0; d < dim; ++d)
+                  data.push_back(field.contact_force.size() > 0 ?
+                                   field.contact_force[k * dim + d] :
+                                   0.);
+                data.push_back(node_status[b][k]);
+                nodes.add_point(grid.node_location(field.dofs.global_node(k)),
+                                data);
+              }
+          }
+        if (hdf5)
+          nodes.write_hdf5(dir,
+                           "grid",
+                           output_index,
+                           time,
+                           grid_xdmf_entries,
+                           mpi_communicator);
+        else
+          grid_records.emplace_back(
+            time, nodes.write(dir, "grid", output_index, mpi_communicator));
+      }
+
+    if (parameters.output_fields.count("contacts") > 0)
+      {
+        // The contact points of the step (the same on every rank; rank 0
+        // writes them): forces, gap and status (0 open, 1 sticking, 2 sliding).
+        PointOutput<dim> contact_points;
+        contact_points.reinit({{"body_a", 1},
+                               {"body_b", 1},
+                               {"wall", 1},
+                               {"normal", dim},
+                               {"force", dim},
+                               {"normal_force", 1},
+                               {"tangential_force", 1},
+                               {"gap", 1},
+                               {"status", 1}});
+        const bool have_forces =
+          contact_forces.size() == 2 * contacts.size() &&
+          contact_problem.n_contacts() == contacts.size();
+        if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+          for (unsigned int c = 0; c < contacts.size(); ++c)
+            {
+              const ContactPoint<dim> &contact = contacts[c];
+              const double fn = have_forces ? contact_forces[2 * c] : 0.;
+              const double ft = have_forces ? contact_forces[2 * c + 1] : 0.;
+              const auto   id = [](const unsigned int i) {
+                return i == numbers::invalid_unsigned_int ? -1. : double(i);
+              };
+              std::vector<double> data = {id(contact.body_a),
+                                          id(contact.body_b),
+                                          id(contact.wall)};
+              for (unsigned int d = 0; d < dim; ++d)
+                data.push_back(contact.normal[d]);
+              const Tensor<1, dim> f =
+                fn * contact.normal + ft * contact.tangent;
+              for (unsigned int d = 0; d < dim; ++d)
+                data.push_back(f[d]);
+              data.push_back(fn);
+              data.push_back(ft);
+              data.push_back(contact.gap);
+              data.push_back(
+                have_forces ?
+                  static_cast<double>(
+                    contact_status(contact_problem, contact_forces, c)) :
+                  0.);
+              contact_points.add_point(contact.location, data);
+            }
+        if (hdf5)
+          contact_points.write_hdf5(dir,
+                                    "contacts",
+                                    output_index,
+                                    time,
+                                    contact_xdmf_entries,
+                                    mpi_communicator);
+        else
+          contact_records.emplace_back(time,
+                                       contact_points.write(dir,
+                                                            "contacts",
+                                                            output_index,
+                                                            mpi_communicator));
+      }
+
+    const auto &selected = parameters.output_fields;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
-        std::vector<std::vector<Point<dim>>> lines;
-        for (const auto &outline : outlines)
-          lines.push_back(outline.markers());
-        const std::string name =
-          "outlines-" + Utilities::int_to_string(output_index, 5) + ".vtu";
-        write_outlines(dir + "/" + name, lines);
-        outline_records.emplace_back(time, name);
-        // The outlines are .vtu files in either format; the clouds'
-        // records only list their .pvtu files ('Output/Format = vtu').
-        write_pvd(dir + "/outlines.pvd", outline_records);
-        if (!hdf5)
+        if (selected.count("outlines") > 0)
           {
-            write_pvd(dir + "/particles.pvd", particle_records);
-            write_pvd(dir + "/grid.pvd", grid_records);
-            write_pvd(dir + "/contacts.pvd", contact_records);
+            std::vector<std::vector<Point<dim>>> lines;
+            for (const auto &outline : outlines)
+              lines.push_back(outline.markers());
+            const std::string name =
+              "outlines-" + Utilities::int_to_string(output_index, 5) + ".vtu";
+            write_outlines(dir + "/" + name, lines);
+            outline_records.emplace_back(time, name);
+            // The outlines are .vtu files in either format.
+            write_pvd(dir + "/outlines.pvd", outline_records);
           }
+        // The clouds' records only list their .pvtu files ('Output/Format
+        // = vtu').
+        if (!hdf5 && selected.count("particles") > 0)
+          write_pvd(dir + "/particles.pvd", particle_records);
+        if (!hdf5 && selected.count("grid") > 0)
+          write_pvd(dir + "/grid.pvd", grid_records);
+        if (!hdf5 && selected.count("contacts") > 0)
+          write_pvd(dir + "/contacts.pvd", contact_records);
       }
-    if (fields.size() > 1)
+    if (fields.size() > 1 && selected.count("bodies") > 0)
       write_body_table();
     ++output_index;
   }

@@ -8,6 +8,7 @@
 #include <deal.II/base/tensor.h>
 
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -227,6 +228,11 @@ namespace mpmcd
     std::string output_directory;
     /** Steps between field outputs; 0 for none. */
     unsigned int output_interval;
+    /**
+     * What a field output writes ('Output/Fields'): any of particles, grid,
+     * contacts, outlines, bodies.
+     */
+    std::set<std::string> output_fields;
     /**
      * The file format of the point clouds ('Output/Format'): "vtu" (one
      * .vtu piece per rank, .pvtu and .pvd records) or "hdf5" (one .h5 file
