@@ -45,7 +45,7 @@ DOC_FILE = os.path.join(TOP, "doc", "benchmarks.md")
 FIGURE_DIR = os.path.join(TOP, "doc", "benchmarks")
 
 # The order of the sections in doc/benchmarks.md.
-SECTION_ORDER = ["hertz", "rolling", "compaction", "cost"]
+SECTION_ORDER = ["hertz", "rolling", "compaction", "cost", "scaling"]
 
 # The TimerOutput sections of mpmcd, in the order of a step.
 TIMER_SECTIONS = ["1 transfer to grid", "2 contact detection",
@@ -587,7 +587,7 @@ not edit the page by hand. The runs' tables are in
 `doc/benchmarks/`, the runs themselves (statistics.csv, parameters.prm, the
 logs) in `build/bench/<benchmark>/`. Wall times are measured by the driver
 around each run of `build/mpmcd` (setup included), one run at a time, on one
-core. The CSVs also give each run's CPU time (`cpu_s`) and the machine's
+core (the scaling section: on one or two MPI ranks). The CSVs also give each run's CPU time (`cpu_s`) and the machine's
 1-minute load average when it started (`load`): the machine has two cores,
 so a load above 1 means that something else was running beside the run, and
 its wall time may be inflated. Each section's header names the commit and

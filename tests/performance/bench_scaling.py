@@ -1,0 +1,427 @@
+"""Benchmark 'scaling': the cost of a compaction step on 1 and 2 MPI ranks.
+
+ (a) strong scaling: prm/compaction-200.prm and prm/compaction-1000.prm, a
+     fixed number of steps of 1 us (Time/Adaptive = false), on 1 and 2
+     ranks; efficiency t1 / (2 t2);
+ (b) weak scaling: slabs of the 1000-disk packing (the N lowest disks of
+     prm/packings/compaction-1000.txt, the top wall put just above them,
+     the rest of prm/compaction-1000.prm unchanged), N disks on 1 rank
+     against 2N on 2 ranks; efficiency t(N, 1) / t(2N, 2);
+ (c) seconds per step per degree of freedom (column dofs of
+     statistics.csv) of the 1000-disk run against the 30-disk run
+     (prm/compaction.prm, 1 rank);
+ (d) the full 1000-disk compaction to phi = 0.9 on 2 ranks: not rerun by
+     `scripts/bench scaling` (some 10-40 minutes); its row of
+     tests/performance/results/scaling.csv is kept, and
+     `/usr/bin/python3 tests/performance/bench_scaling.py --full` runs it
+     again and rewrites the row and the section.
+
+The time of a step is the time of the timer sections 1-5 of mpmcd (rank 0's
+TimerOutput summary) over the run's steps: the setup (reading the packing,
+making the points) and the output are left out. The machine (two cores) is
+shared: each short run is repeated (the repetitions of different settings
+interleaved) and the FASTEST repetition kept (on a shared machine a run can
+only be slowed down by others); each run's 1-minute load average at its
+start and its CPU share (CPU time of mpirun and its ranks over wall time
+times ranks) are recorded. On a two-core machine the 2-rank runs can only
+be fast when nothing else runs.
+"""
+
+import csv
+import datetime
+import math
+import os
+import sys
+
+import benchlib as bl
+from benchlib import fmt, pct, seconds
+
+NAME = "scaling"
+PACKING = os.path.join(bl.TOP, "prm", "packings", "compaction-1000.txt")
+SCENE_1000 = "prm/compaction-1000.prm"
+H_1000 = None          # read from the scene file
+DT = 1e-6              # fixed step of the short runs
+STEPS = 10
+REPEAT = 2
+SLAB = 500             # (b): SLAB disks on 1 rank against 2 SLAB on 2
+QUICK = {"STEPS": 3, "REPEAT": 1}
+
+CSV_COLUMNS = ["group", "case", "disks", "ranks", "repeat", "status",
+               "message", "wall_s", "cpu_s", "cpu_share", "steps",
+               "newton_mean", "newton_max", "sweeps_mean", "dofs_mean",
+               "step_compute_s", "per_step_s", "per_step_per_dof",
+               "t_transfer_to_grid", "t_contact_detection",
+               "t_assembly_and_factorisation", "t_linear_solve",
+               "t_contact_compliance", "t_contact_solve",
+               "t_transfer_to_points", "t_output", "timer_total_s",
+               "phi_start", "phi_end", "eps_end", "sim_time", "cuts",
+               "dt_min", "dt_max", "energy_excess_max", "load", "started",
+               "commit", "exe_time", "settings"]
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1",
+           "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_rmaps_base_oversubscribe": "1"}
+
+
+class MpiRunner(bl.Runner):
+    """bl.Runner that starts a run on run.params['ranks'] ranks with
+    mpirun (one rank: the executable alone)."""
+
+    def command(self, run, out_dir, extra_sets=()):
+        cmd = bl.Runner.command(self, run, out_dir, extra_sets)
+        ranks = run.params.get("ranks", 1)
+        if ranks > 1:
+            cmd = ["mpirun", "-np", str(ranks)] + cmd
+        return cmd
+
+
+def scene_value(scene, key):
+    return bl.read_prm(os.path.join(bl.TOP, scene))[key]
+
+
+def read_packing(path):
+    """The disks of a packing file: [(x, y, r)], and its header lines."""
+    disks, header = [], []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#"):
+                header.append(line.rstrip("\n"))
+            elif line.strip():
+                x, y, r = (float(v) for v in line.split())
+                disks.append((x, y, r))
+    return disks, header
+
+
+def make_slab(n, out_root):
+    """The n lowest disks (by their top) of the 1000-disk packing, written
+    to out_root/slab-<n>.txt; returns (path, top of the highest disk)."""
+    disks, header = read_packing(PACKING)
+    disks = sorted(disks, key=lambda d: d[1] + d[2])[:n]
+    top = max(d[1] + d[2] for d in disks)
+    path = os.path.join(out_root, "slab-%d.txt" % n)
+    os.makedirs(out_root, exist_ok=True)
+    with open(path, "w") as f:
+        f.write("# the %d lowest disks of %s (bench_scaling.py)\n"
+                % (n, os.path.relpath(PACKING, bl.TOP)))
+        for line in header:
+            f.write(line + "\n")
+        for d in disks:
+            f.write("%.17g %.17g %.17g\n" % d)
+    return path, top
+
+
+def slab_sets(n, out_root):
+    """--set overrides that make prm/compaction-1000.prm read the slab of
+    n disks: the file, the top wall 0.2 mm above the highest disk (as
+    prm/compaction-1000.prm has it above the packing's box), the grid's
+    top 3 cells above the wall."""
+    path, top = make_slab(n, out_root)
+    h = float(scene_value(SCENE_1000, "Grid/Cell size"))
+    lower = [float(v) for v in
+             scene_value(SCENE_1000, "Grid/Lower corner").split(",")]
+    upper = [float(v) for v in
+             scene_value(SCENE_1000, "Grid/Upper corner").split(",")]
+    wall = top + 2e-4
+    cells = math.ceil((wall + 3 * h - lower[1]) / h - 1e-9)
+    return [("Packing/File", path),
+            ("Walls/top/Point", "0, %.9g" % wall),
+            ("Grid/Upper corner", "%.9g, %.9g" % (upper[0],
+                                                  lower[1] + cells * h))]
+
+
+def short_run(case, scene, disks, ranks, repeat, steps, extra=()):
+    sets = [("Time/Adaptive", "false"), ("Time/Time step", "%g" % DT),
+            ("Time/End time", "%.9g" % (steps * DT * (1 + 1e-6)))] + \
+        list(extra)
+    params = {"case": case, "disks": disks, "ranks": ranks, "repeat": repeat}
+    group = "weak" if case.startswith("slab") else "short"
+    return bl.Run("%s_np%d_r%d" % (case, ranks, repeat), scene, sets, params,
+                  group)
+
+
+def finish(rec):
+    """Per-step figures, and what the run did to the packing."""
+    st = rec.get("stats") or {}
+    rec["cpu_share"] = rec["cpu_s"] / (rec["wall_s"] * rec["ranks"]) \
+        if rec["wall_s"] > 0 else float("nan")
+    ok = rec["status"] == "ok" and rec["steps"] > 0 and \
+        math.isfinite(rec["step_compute_s"])
+    rec["per_step_s"] = rec["step_compute_s"] / rec["steps"] if ok \
+        else float("nan")
+    rec["per_step_per_dof"] = rec["per_step_s"] / rec["dofs_mean"] if ok \
+        else float("nan")
+    nan = float("nan")
+    if st and "step" in st and st["step"].size > 0:
+        after = st["step"] > 0
+        phi = st.get("packing_fraction")
+        rec["phi_start"] = float(phi[0]) if phi is not None else nan
+        rec["phi_end"] = float(phi[-1]) if phi is not None else nan
+        eps = st.get("vertical_strain")
+        rec["eps_end"] = float(eps[-1]) if eps is not None else nan
+        rec["sim_time"] = float(st["time"][-1])
+        cuts = st.get("time_step_cuts")
+        rec["cuts"] = float(sum(cuts[after])) if cuts is not None else nan
+        rec["dt_min"] = float(min(st["dt"][after])) if after.any() else nan
+        rec["dt_max"] = float(max(st["dt"][after])) if after.any() else nan
+        ee = st.get("energy_excess")
+        rec["energy_excess_max"] = float(max(ee[after])) \
+            if ee is not None and after.any() else nan
+    else:
+        for k in ("phi_start", "phi_end", "eps_end", "sim_time", "cuts",
+                  "dt_min", "dt_max", "energy_excess_max"):
+            rec[k] = nan
+    rec["started"] = rec["started"].isoformat(timespec="seconds") \
+        if isinstance(rec["started"], datetime.datetime) else rec["started"]
+    return rec
+
+
+# ---------------------------------------------------------------------------
+# the CSV: the short runs are rewritten, the full run's row kept
+# ---------------------------------------------------------------------------
+
+def read_csv(path):
+    if not os.path.isfile(path):
+        return []
+    out = []
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            rec = {}
+            for k, v in row.items():
+                try:
+                    rec[k] = float(v) if k not in (
+                        "group", "case", "status", "message", "started",
+                        "commit", "exe_time", "settings") else v
+                except (TypeError, ValueError):
+                    rec[k] = float("nan") if v in ("", "nan") else v
+            for k in ("disks", "ranks", "repeat", "steps"):
+                if isinstance(rec.get(k), float) and math.isfinite(rec[k]):
+                    rec[k] = int(rec[k])
+            out.append(rec)
+    return out
+
+
+def write(ctx, records):
+    bl.write_csv(ctx.results_csv(NAME), records, CSV_COLUMNS)
+    for r in records:
+        if isinstance(r.get("started"), str):
+            r["started"] = datetime.datetime.fromisoformat(r["started"])
+        r["finished"] = r["started"] + datetime.timedelta(seconds=r["wall_s"])
+    ctx.write_section(NAME, section(ctx, records))
+
+
+def fastest(records, case, ranks):
+    good = [r for r in records if r["case"] == case and r["ranks"] == ranks
+            and r["status"] == "ok" and math.isfinite(r["per_step_s"])]
+    return min(good, key=lambda r: r["per_step_s"]) if good else None
+
+
+def section(ctx, records):
+    short = [r for r in records if r["group"] in ("short", "weak")]
+    full = [r for r in records if r["group"] == "full"]
+    header = ctx.header(NAME, records).replace(
+        "one mpmcd process at a time, serial (no MPI)",
+        "one mpmcd run (1 or 2 MPI ranks) at a time")
+    lines = ["## Scaling: 1 and 2 MPI ranks", "", header,
+             "- The runs on 2 ranks: `mpirun -np 2 build/mpmcd ...`; the "
+             "machine's two cores are shared with other work (`load`: the "
+             "1-minute load average at a run's start; `CPU share`: CPU time "
+             "of the run's processes over wall time times ranks)", "",
+             "Short runs of %d fixed steps of %g us (`Time/Adaptive = false`), "
+             "%d repetitions of each, interleaved; the fastest repetition is "
+             "kept (the others only add the machine's other work). s/step: "
+             "timer sections 1-5 over the steps (setup and output left out)."
+             % (max([r["steps"] for r in short] or [0]), DT * 1e6,
+                max([r["repeat"] for r in short] or [0]) + 1), ""]
+    rows = []
+    cases = []
+    for r in short:
+        if (r["case"], r["ranks"]) not in cases:
+            cases.append((r["case"], r["ranks"]))
+    for case, ranks in cases:
+        reps = [r for r in short if r["case"] == case and r["ranks"] == ranks]
+        b = fastest(short, case, ranks)
+        if b is None:
+            rows.append([case, "%d" % ranks, "failed: " + reps[0]["message"][:80]]
+                        + ["-"] * 8)
+            continue
+        rows.append([case, "%d" % ranks, "%d" % b["disks"],
+                     fmt(b["dofs_mean"], 5), fmt(b["newton_mean"]),
+                     fmt(b["per_step_s"]),
+                     ", ".join(fmt(r["per_step_s"]) for r in reps),
+                     "%.3g" % b["per_step_per_dof"],
+                     pct(b["t_assembly_and_factorisation"] / b["step_compute_s"]),
+                     pct(b["t_contact_compliance"] / b["step_compute_s"]),
+                     ", ".join(fmt(r["load"], 2) for r in reps) + " / " +
+                     ", ".join(pct(r["cpu_share"]) for r in reps)])
+    lines += [bl.markdown_table(
+        ["case", "ranks", "disks", "dofs", "Newton/step", "s/step (fastest)",
+         "s/step, all repetitions", "s/step/dof", "assembly+factorisation",
+         "contact compliance", "load / CPU share of the repetitions"],
+        rows), ""]
+
+    # (a)
+    lines += ["### (a) Strong scaling", ""]
+    rows = []
+    for case in ("compaction-200", "compaction-1000", "slab-%d" % SLAB):
+        t1, t2 = fastest(short, case, 1), fastest(short, case, 2)
+        if t1 and t2:
+            rows.append([case, fmt(t1["per_step_s"]), fmt(t2["per_step_s"]),
+                         fmt(t1["per_step_s"] / t2["per_step_s"]),
+                         pct(t1["per_step_s"] / (2 * t2["per_step_s"]))])
+    lines += [bl.markdown_table(["case", "t1 [s/step]", "t2 [s/step]",
+                                 "speed-up t1/t2", "efficiency t1/(2 t2)"],
+                                rows), ""]
+
+    # (b)
+    lines += ["### (b) Weak scaling", "",
+              "The N lowest disks of the 1000-disk packing (a slab 20 mm wide, "
+              "its top the rough free surface of the slab, the top wall 0.2 mm "
+              "above it) on 1 rank against 2N on 2 ranks, at the resolution "
+              "and settings of prm/compaction-1000.prm; N = %d, and 2N is the "
+              "whole packing." % SLAB, ""]
+    t1, t2 = fastest(short, "slab-%d" % SLAB, 1), \
+        fastest(short, "compaction-1000", 2)
+    if t1 and t2:
+        lines += [bl.markdown_table(
+            ["run", "disks per rank", "dofs per rank", "s/step",
+             "efficiency t(N,1)/t(2N,2)"],
+            [["%d disks, 1 rank" % t1["disks"], "%d" % t1["disks"],
+              fmt(t1["dofs_mean"], 5), fmt(t1["per_step_s"]), ""],
+             ["%d disks, 2 ranks" % t2["disks"], "%d" % (t2["disks"] // 2),
+              fmt(t2["dofs_mean"] / 2, 5), fmt(t2["per_step_s"]),
+              pct(t1["per_step_s"] / t2["per_step_s"])]]), ""]
+        lines += ["Per degree of freedom and rank: %.3g s on 1 rank, %.3g s "
+                  "on 2 ranks (%s)." % (
+                      t1["per_step_per_dof"], 2 * t2["per_step_per_dof"],
+                      pct(t1["per_step_per_dof"] / (2 * t2["per_step_per_dof"]))),
+                  ""]
+
+    # (c)
+    lines += ["### (c) Time per step per degree of freedom, 1000 against 30 "
+              "disks", ""]
+    rows = []
+    ref = fastest(short, "compaction-30", 1)
+    for case, ranks in (("compaction-30", 1), ("compaction-200", 1),
+                        ("compaction-200", 2), ("compaction-1000", 1),
+                        ("compaction-1000", 2)):
+        b = fastest(short, case, ranks)
+        if b:
+            rows.append([case, "%d" % ranks, fmt(b["dofs_mean"], 5),
+                         fmt(b["per_step_s"]), "%.3g" % b["per_step_per_dof"],
+                         "%.3g" % (b["per_step_per_dof"] * ranks),
+                         fmt(b["per_step_per_dof"] * ranks /
+                             ref["per_step_per_dof"]) if ref else "-"])
+    lines += [bl.markdown_table(
+        ["case", "ranks", "dofs", "s/step", "s/step/dof",
+         "s/step/dof x ranks", "against 30 disks (x ranks)"], rows), ""]
+
+    # (d)
+    lines += ["### (d) The 1000-disk compaction to phi = 0.9 on 2 ranks", ""]
+    if full:
+        f = full[-1]
+        lines += [bl.markdown_table(
+            ["status", "wall", "load at start", "CPU share", "steps",
+             "simulated time", "dt", "cuts", "Newton/step (max)",
+             "sweeps/step", "dofs", "phi_0", "phi at the end",
+             "eps at the end", "s/step", "largest energy_excess"],
+            [[f["status"] + (": " + f["message"][:100] if f["message"] else ""),
+              seconds(f["wall_s"]), fmt(f["load"], 2), pct(f["cpu_share"]),
+              "%d" % f["steps"], "%.4g ms" % (f["sim_time"] * 1e3),
+              "%.3g-%.3g us" % (f["dt_min"] * 1e6, f["dt_max"] * 1e6),
+              "%d" % f["cuts"],
+              "%s (%d)" % (fmt(f["newton_mean"]), f["newton_max"]),
+              fmt(f["sweeps_mean"]), fmt(f["dofs_mean"], 5),
+              fmt(f["phi_start"], 4), fmt(f["phi_end"], 4),
+              fmt(f["eps_end"], 3), fmt(f["per_step_s"]),
+              fmt(f["energy_excess_max"], 3)]]), "",
+            "Run %s (`bench_scaling.py --full`), commit `%s`." % (
+                f["started"].strftime("%Y-%m-%d %H:%M")
+                if isinstance(f["started"], datetime.datetime)
+                else f["started"], f["commit"]), ""]
+    else:
+        lines += ["Not run yet (`/usr/bin/python3 "
+                  "tests/performance/bench_scaling.py --full`).", ""]
+    failed = [r for r in records if r["status"] != "ok"]
+    for r in failed:
+        lines.append("- %s on %d ranks (repetition %d) failed: \"%s\"." % (
+            r["case"], r["ranks"], r["repeat"] + 1, r["message"][:160]))
+    return "\n".join(lines)
+
+
+def main(ctx, only=None):
+    """(a)-(c); with `only` (a set of case names) just those cases, the
+    CSV's rows of the other cases kept."""
+    steps = QUICK["STEPS"] if ctx.quick else STEPS
+    repeat = QUICK["REPEAT"] if ctx.quick else REPEAT
+    os.environ.update(MPI_ENV)
+    runner = MpiRunner(ctx.exe, NAME, ctx.run_root, reuse=ctx.reuse,
+                       timeout=ctx.timeout)
+    ctx.started[NAME] = datetime.datetime.now()
+    ctx.commit[NAME] = bl.git_commit()
+    slab = slab_sets(SLAB, runner.folder) if os.path.isfile(PACKING) else ()
+    plan = [("compaction-30", "prm/compaction.prm", 30, 1, ()),
+            ("compaction-200", "prm/compaction-200.prm", 200, 1, ()),
+            ("compaction-200", "prm/compaction-200.prm", 200, 2, ()),
+            ("compaction-1000", SCENE_1000, 1000, 1, ()),
+            ("compaction-1000", SCENE_1000, 1000, 2, ()),
+            ("slab-%d" % SLAB, SCENE_1000, SLAB, 1, slab),
+            ("slab-%d" % SLAB, SCENE_1000, SLAB, 2, slab)]
+    if only:
+        plan = [p for p in plan if p[0] in only]
+    runner.expected = repeat * len(plan)
+    records = []
+    for k in range(repeat):
+        for case, scene, disks, ranks, extra in plan:
+            rec = runner.run(short_run(case, scene, disks, ranks, k, steps,
+                                       extra))
+            records.append(finish(rec))
+    ctx.n_runs[NAME] = len(records)
+    old = read_csv(ctx.results_csv(NAME))
+    done = set(r["case"] for r in records)
+    write(ctx, records + [r for r in old if r["group"] == "full" or
+                          (only and r["case"] not in done)])
+
+
+def run_full(ctx):
+    """(d): prm/compaction-1000.prm as it is, on 2 ranks."""
+    os.environ.update(MPI_ENV)
+    runner = MpiRunner(ctx.exe, NAME, ctx.run_root, reuse=ctx.reuse,
+                       timeout=ctx.timeout)
+    ctx.started[NAME] = datetime.datetime.now()
+    ctx.commit[NAME] = bl.git_commit()
+    run = bl.Run("full_compaction-1000_np2", SCENE_1000,
+                 [("Output/Interval", "100")],
+                 {"case": "compaction-1000", "disks": 1000, "ranks": 2,
+                  "repeat": 0}, "full")
+    rec = finish(runner.run(run))
+    old = read_csv(ctx.results_csv(NAME))
+    write(ctx, [r for r in old if r["group"] != "full"] + [rec])
+
+
+if __name__ == "__main__":
+    import argparse
+    sys.dont_write_bytecode = True
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bench  # noqa: E402
+    p = argparse.ArgumentParser(description="Parts of the scaling "
+                                "benchmark: --full (d), the full 1000-disk "
+                                "compaction on 2 ranks; --cases the short "
+                                "runs of some cases only")
+    p.add_argument("--full", action="store_true")
+    p.add_argument("--cases", default="",
+                   help="comma-separated cases (compaction-30, "
+                        "compaction-200, compaction-1000, slab-%d)" % SLAB)
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--exe", default=os.path.join(bl.TOP, "build", "mpmcd"))
+    p.add_argument("--timeout", type=float, default=3600)
+    p.add_argument("--reuse", action="store_true",
+                   help="only remake the row and section from the run's "
+                        "earlier result")
+    a = p.parse_args()
+    if a.full == bool(a.cases):
+        p.error("give either --full or --cases")
+    ctx = bench.Context(a.exe, a.quick, a.reuse, a.timeout)
+    if a.full:
+        run_full(ctx)
+    else:
+        main(ctx, only=set(a.cases.split(",")))
