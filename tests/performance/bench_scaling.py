@@ -37,19 +37,21 @@ import benchlib as bl
 from benchlib import fmt, pct, seconds
 
 NAME = "scaling"
-PACKING = os.path.join(bl.TOP, "prm", "packings", "compaction-1000.txt")
+PACKING = os.path.join(bl.TOP, "prm", "packings", "compaction-1000-tiled.txt")
 SCENE_1000 = "prm/compaction-1000.prm"
 H_1000 = None          # read from the scene file
 DT = 1e-6              # fixed step of the short runs
-STEPS = 10
+STEPS = 10             # steps of the 30- and 200-disk runs
+STEPS_1000 = 4         # of the 1000-disk and slab runs (some 30 s a step here)
 REPEAT = 2
 SLAB = 500             # (b): SLAB disks on 1 rank against 2 SLAB on 2
-QUICK = {"STEPS": 3, "REPEAT": 1}
+QUICK = {"STEPS": 3, "STEPS_1000": 2, "REPEAT": 1}
 
 CSV_COLUMNS = ["group", "case", "disks", "ranks", "repeat", "status",
                "message", "wall_s", "cpu_s", "cpu_share", "steps",
                "newton_mean", "newton_max", "sweeps_mean", "dofs_mean",
                "step_compute_s", "per_step_s", "per_step_per_dof",
+               "cpu_per_step_s",
                "t_transfer_to_grid", "t_contact_detection",
                "t_assembly_and_factorisation", "t_linear_solve",
                "t_contact_compliance", "t_contact_solve",
@@ -150,6 +152,14 @@ def finish(rec):
         else float("nan")
     rec["per_step_per_dof"] = rec["per_step_s"] / rec["dofs_mean"] if ok \
         else float("nan")
+    # CPU seconds of a step, summed over the ranks: the run's CPU time
+    # times the steps' share of its wall time (timer sections 1-5 over the
+    # timer's total), an estimate that assumes the run had the same share
+    # of the CPU in its setup as in its steps; less dependent on the load
+    # than the wall time (MPI ranks waiting for each other spin, and count)
+    rec["cpu_per_step_s"] = rec["cpu_s"] * rec["step_compute_s"] / \
+        rec["timer_total_s"] / rec["steps"] if ok and \
+        rec["timer_total_s"] > 0 else float("nan")
     nan = float("nan")
     if st and "step" in st and st["step"].size > 0:
         after = st["step"] > 0
@@ -226,11 +236,19 @@ def section(ctx, records):
              "machine's two cores are shared with other work (`load`: the "
              "1-minute load average at a run's start; `CPU share`: CPU time "
              "of the run's processes over wall time times ranks)", "",
-             "Short runs of %d fixed steps of %g us (`Time/Adaptive = false`), "
-             "%d repetitions of each, interleaved; the fastest repetition is "
-             "kept (the others only add the machine's other work). s/step: "
-             "timer sections 1-5 over the steps (setup and output left out)."
-             % (max([r["steps"] for r in short] or [0]), DT * 1e6,
+             "Short runs of fixed steps of %g us (`Time/Adaptive = false`; "
+             "steps: %s), up to %d repetitions of each, interleaved; the "
+             "fastest repetition is kept (the others only add the machine's "
+             "other work). s/step: timer sections 1-5 over the steps (setup "
+             "and output left out). The 1000-disk scene reads a stand-in "
+             "packing, `prm/packings/compaction-1000-tiled.txt` (the jammed "
+             "200-disk packing copied 2 x 3 times and cut to 1000 disks; "
+             "`prm/packing-1000.prm`, the random 1000-disk preparation, has "
+             "not been run to its end, see there). Its first steps are before "
+             "the wall touches the packing: the cost of a step of grains "
+             "pressed together at sigma_0, not of the deep compaction."
+             % (DT * 1e6, ", ".join(sorted(set(
+                 "%s %d" % (r["case"], r["steps"]) for r in short))),
                 max([r["repeat"] for r in short] or [0]) + 1), ""]
     rows = []
     cases = []
@@ -242,12 +260,13 @@ def section(ctx, records):
         b = fastest(short, case, ranks)
         if b is None:
             rows.append([case, "%d" % ranks, "failed: " + reps[0]["message"][:80]]
-                        + ["-"] * 8)
+                        + ["-"] * 9)
             continue
         rows.append([case, "%d" % ranks, "%d" % b["disks"],
                      fmt(b["dofs_mean"], 5), fmt(b["newton_mean"]),
                      fmt(b["per_step_s"]),
                      ", ".join(fmt(r["per_step_s"]) for r in reps),
+                     fmt(b["cpu_per_step_s"]),
                      "%.3g" % b["per_step_per_dof"],
                      pct(b["t_assembly_and_factorisation"] / b["step_compute_s"]),
                      pct(b["t_contact_compliance"] / b["step_compute_s"]),
@@ -255,7 +274,8 @@ def section(ctx, records):
                      ", ".join(pct(r["cpu_share"]) for r in reps)])
     lines += [bl.markdown_table(
         ["case", "ranks", "disks", "dofs", "Newton/step", "s/step (fastest)",
-         "s/step, all repetitions", "s/step/dof", "assembly+factorisation",
+         "s/step, all repetitions", "CPU s/step (all ranks)", "s/step/dof",
+         "assembly+factorisation",
          "contact compliance", "load / CPU share of the repetitions"],
         rows), ""]
 
@@ -267,10 +287,37 @@ def section(ctx, records):
         if t1 and t2:
             rows.append([case, fmt(t1["per_step_s"]), fmt(t2["per_step_s"]),
                          fmt(t1["per_step_s"] / t2["per_step_s"]),
-                         pct(t1["per_step_s"] / (2 * t2["per_step_s"]))])
+                         pct(t1["per_step_s"] / (2 * t2["per_step_s"])),
+                         "%s / %s" % (pct(t1["cpu_share"]),
+                                      pct(t2["cpu_share"])),
+                         "%s, %s" % (fmt(t1["cpu_per_step_s"]),
+                                     fmt(t2["cpu_per_step_s"]))])
     lines += [bl.markdown_table(["case", "t1 [s/step]", "t2 [s/step]",
-                                 "speed-up t1/t2", "efficiency t1/(2 t2)"],
-                                rows), ""]
+                                 "speed-up t1/t2", "efficiency t1/(2 t2)",
+                                 "CPU share 1 / 2 ranks",
+                                 "CPU s/step 1, 2 ranks"],
+                                rows), "",
+              "With the machine shared, a run gets a CPU share well below "
+              "100% and its wall time measures the load as much as the code: "
+              "the efficiency is that of the wall times as measured, under the "
+              "loads and CPU shares listed.", ""]
+    slow = [c for c in ("compaction-200", "compaction-1000", "slab-%d" % SLAB)
+            if fastest(short, c, 1) and fastest(short, c, 2) and
+            fastest(short, c, 2)["cpu_per_step_s"] >
+            2 * fastest(short, c, 1)["cpu_per_step_s"]]
+    if slow:
+        lines += ["Where 2 ranks spend more than twice the CPU seconds of 1 "
+                  "rank on a step (%s), the second rank does not share the "
+                  "work, it adds to it. The code keeps one Trilinos matrix "
+                  "per body, distributed over all ranks, factorised with "
+                  "Amesos_Klu, and builds the contact compliance with one "
+                  "back-solve per contact degree of freedom "
+                  "(source/simulator/solve.cc): with many small bodies every "
+                  "step makes thousands of small collective operations, and "
+                  "an MPI rank waiting in one spins (its CPU time counts). "
+                  "That this, and not the other work on the machine, is the "
+                  "cause is a reading of the code and of these numbers, not "
+                  "a measurement on an idle machine." % ", ".join(slow), ""]
 
     # (b)
     lines += ["### (b) Weak scaling", "",
@@ -313,12 +360,18 @@ def section(ctx, records):
                              ref["per_step_per_dof"]) if ref else "-"])
     lines += [bl.markdown_table(
         ["case", "ranks", "dofs", "s/step", "s/step/dof",
-         "s/step/dof x ranks", "against 30 disks (x ranks)"], rows), ""]
+         "s/step/dof x ranks", "against 30 disks (x ranks)"], rows), "",
+              "The scenes differ in resolution: the 30- and 200-disk ones at "
+              "h = R/5 (about 230 dofs a disk), the 1000-disk one at h = R/2.5 "
+              "(about 80 a disk). The bodies' systems are factorised one by "
+              "one, so the cost per dof falls with smaller bodies; the ratio "
+              "is not that of the same grains in a larger packing.", ""]
 
     # (d)
-    lines += ["### (d) The 1000-disk compaction to phi = 0.9 on 2 ranks", ""]
-    if full:
-        f = full[-1]
+    lines += ["### (d) The 1000-disk compaction to phi = 0.9", ""]
+    for f in full:
+        lines += ["%d rank%s:" % (f["ranks"], "s" if f["ranks"] > 1 else ""),
+                  ""]
         lines += [bl.markdown_table(
             ["status", "wall", "load at start", "CPU share", "steps",
              "simulated time", "dt", "cuts", "Newton/step (max)",
@@ -328,8 +381,8 @@ def section(ctx, records):
               seconds(f["wall_s"]), fmt(f["load"], 2), pct(f["cpu_share"]),
               "%d" % f["steps"], "%.4g ms" % (f["sim_time"] * 1e3),
               "%.3g-%.3g us" % (f["dt_min"] * 1e6, f["dt_max"] * 1e6),
-              "%d" % f["cuts"],
-              "%s (%d)" % (fmt(f["newton_mean"]), f["newton_max"]),
+              fmt(f["cuts"]),
+              "%s (%s)" % (fmt(f["newton_mean"]), fmt(f["newton_max"])),
               fmt(f["sweeps_mean"]), fmt(f["dofs_mean"], 5),
               fmt(f["phi_start"], 4), fmt(f["phi_end"], 4),
               fmt(f["eps_end"], 3), fmt(f["per_step_s"]),
@@ -338,7 +391,10 @@ def section(ctx, records):
                 f["started"].strftime("%Y-%m-%d %H:%M")
                 if isinstance(f["started"], datetime.datetime)
                 else f["started"], f["commit"]), ""]
-    else:
+    if any(f["status"] != "ok" for f in full):
+        lines += ["A run stopped by hand (mpirun killed) has no timer "
+                  "summary, and the CPU time of its ranks is not counted.", ""]
+    if not full:
         lines += ["Not run yet (`/usr/bin/python3 "
                   "tests/performance/bench_scaling.py --full`).", ""]
     failed = [r for r in records if r["status"] != "ok"]
@@ -348,11 +404,12 @@ def section(ctx, records):
     return "\n".join(lines)
 
 
-def main(ctx, only=None):
+def main(ctx, only=None, repeat=None, ranks=None):
     """(a)-(c); with `only` (a set of case names) just those cases, the
     CSV's rows of the other cases kept."""
     steps = QUICK["STEPS"] if ctx.quick else STEPS
-    repeat = QUICK["REPEAT"] if ctx.quick else REPEAT
+    steps_1000 = QUICK["STEPS_1000"] if ctx.quick else STEPS_1000
+    repeat = repeat or (QUICK["REPEAT"] if ctx.quick else REPEAT)
     os.environ.update(MPI_ENV)
     runner = MpiRunner(ctx.exe, NAME, ctx.run_root, reuse=ctx.reuse,
                        timeout=ctx.timeout)
@@ -368,34 +425,40 @@ def main(ctx, only=None):
             ("slab-%d" % SLAB, SCENE_1000, SLAB, 2, slab)]
     if only:
         plan = [p for p in plan if p[0] in only]
+    if ranks:
+        plan = [p for p in plan if p[3] in ranks]
     runner.expected = repeat * len(plan)
     records = []
     for k in range(repeat):
         for case, scene, disks, ranks, extra in plan:
-            rec = runner.run(short_run(case, scene, disks, ranks, k, steps,
+            rec = runner.run(short_run(case, scene, disks, ranks, k,
+                                       steps if disks < SLAB else steps_1000,
                                        extra))
             records.append(finish(rec))
     ctx.n_runs[NAME] = len(records)
     old = read_csv(ctx.results_csv(NAME))
-    done = set(r["case"] for r in records)
+    done = set((r["case"], r["ranks"], r["repeat"]) for r in records)
     write(ctx, records + [r for r in old if r["group"] == "full" or
-                          (only and r["case"] not in done)])
+                          ((only or ranks) and
+                           (r["case"], r["ranks"], r["repeat"]) not in done)])
 
 
-def run_full(ctx):
-    """(d): prm/compaction-1000.prm as it is, on 2 ranks."""
+def run_full(ctx, ranks=2):
+    """(d): prm/compaction-1000.prm as it is, on `ranks` ranks (2; the row
+    of another rank count is kept)."""
     os.environ.update(MPI_ENV)
     runner = MpiRunner(ctx.exe, NAME, ctx.run_root, reuse=ctx.reuse,
                        timeout=ctx.timeout)
     ctx.started[NAME] = datetime.datetime.now()
     ctx.commit[NAME] = bl.git_commit()
-    run = bl.Run("full_compaction-1000_np2", SCENE_1000,
+    run = bl.Run("full_compaction-1000_np%d" % ranks, SCENE_1000,
                  [("Output/Interval", "100")],
-                 {"case": "compaction-1000", "disks": 1000, "ranks": 2,
+                 {"case": "compaction-1000", "disks": 1000, "ranks": ranks,
                   "repeat": 0}, "full")
     rec = finish(runner.run(run))
     old = read_csv(ctx.results_csv(NAME))
-    write(ctx, [r for r in old if r["group"] != "full"] + [rec])
+    write(ctx, [r for r in old if r["group"] != "full" or
+                r["ranks"] != ranks] + [rec])
 
 
 if __name__ == "__main__":
@@ -412,6 +475,13 @@ if __name__ == "__main__":
                    help="comma-separated cases (compaction-30, "
                         "compaction-200, compaction-1000, slab-%d)" % SLAB)
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--ranks", type=int, default=2,
+                   help="ranks of the --full run (default 2)")
+    p.add_argument("--short-ranks", default="",
+                   help="with --cases: only the runs on these rank counts "
+                        "(e.g. 1)")
+    p.add_argument("--repeat", type=int, default=0,
+                   help="repetitions of each short run (default %d)" % REPEAT)
     p.add_argument("--exe", default=os.path.join(bl.TOP, "build", "mpmcd"))
     p.add_argument("--timeout", type=float, default=3600)
     p.add_argument("--reuse", action="store_true",
@@ -422,6 +492,7 @@ if __name__ == "__main__":
         p.error("give either --full or --cases")
     ctx = bench.Context(a.exe, a.quick, a.reuse, a.timeout)
     if a.full:
-        run_full(ctx)
+        run_full(ctx, a.ranks)
     else:
-        main(ctx, only=set(a.cases.split(",")))
+        main(ctx, only=set(a.cases.split(",")), repeat=a.repeat,
+             ranks=set(int(x) for x in a.short_ranks.split(",") if x))
