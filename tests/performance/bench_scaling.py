@@ -230,7 +230,9 @@ def section(ctx, records):
     full = [r for r in records if r["group"] == "full"]
     header = ctx.header(NAME, records).replace(
         "one mpmcd process at a time, serial (no MPI)",
-        "one mpmcd run (1 or 2 MPI ranks) at a time")
+        "one mpmcd run (1 or 2 MPI ranks) at a time from the driver (other "
+        "work, other runs of mpmcd included, may have run beside it: see "
+        "the loads)")
     lines = ["## Scaling: 1 and 2 MPI ranks", "", header,
              "- The runs on 2 ranks: `mpirun -np 2 build/mpmcd ...`; the "
              "machine's two cores are shared with other work (`load`: the "
@@ -399,8 +401,8 @@ def section(ctx, records):
                   "tests/performance/bench_scaling.py --full`).", ""]
     failed = [r for r in records if r["status"] != "ok"]
     for r in failed:
-        lines.append("- %s on %d ranks (repetition %d) failed: \"%s\"." % (
-            r["case"], r["ranks"], r["repeat"] + 1, r["message"][:160]))
+        lines.append("- %s on %d rank(s) (repetition %d) failed: \"%s\"." % (
+            r["case"], r["ranks"], r["repeat"] + 1, r["message"][:400]))
     return "\n".join(lines)
 
 
