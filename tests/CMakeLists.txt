@@ -4,7 +4,8 @@
 
 # The variants of one test (<name>.release, <name>.mpirun=2.release) build
 # the same executable: never run them at the same time, or two builds of one
-# object file race under ctest -j. Call in a category's directory, after
+# object file race under ctest -j. A variant on N ranks counts as N
+# processors for ctest -j. Call in a category's directory, after
 # DEAL_II_PICKUP_TESTS().
 function(mpmcd_lock_test_variants)
   get_property(_tests DIRECTORY PROPERTY TESTS)
@@ -12,6 +13,11 @@ function(mpmcd_lock_test_variants)
     string(REGEX REPLACE "\\.(mpirun=[0-9]+\\.)?(release|debug)$" "" _base
                          "${_test}")
     set_tests_properties(${_test} PROPERTIES RESOURCE_LOCK "${_base}")
+    # A test on N ranks takes N of ctest's -j slots: ranks that share a core
+    # with another test wait for each other at every collective operation.
+    if("${_test}" MATCHES "\\.mpirun=([0-9]+)\\.")
+      set_tests_properties(${_test} PROPERTIES PROCESSORS ${CMAKE_MATCH_1})
+    endif()
   endforeach()
 endfunction()
 

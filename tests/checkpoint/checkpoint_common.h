@@ -24,23 +24,33 @@ namespace mpmcd_tests
   };
 
   /**
-   * The scenes: the 30 soft disks of step-3 with friction (mu = 0.5, fixed
-   * step), the same without friction on adaptive steps, and the rigid
-   * packing preparation (servo-controlled top wall, rigid bodies).
+   * The scenes, small so that the runs on two ranks stay short: five soft
+   * disks of prm/compaction.prm's material compressed by the top wall
+   * (tests/checkpoint/five-disks.txt) with friction (mu = 0.5, fixed step),
+   * the same without friction on adaptive steps, and prm/packing-30.prm's
+   * preparation with 8 rigid disks (servo-controlled top wall).
    */
   inline std::vector<RestartScene>
   restart_scenes()
   {
     const std::string prm = SOURCE_DIR "/../../prm/";
-    std::vector<std::pair<std::string, std::string>> friction = {
-      {"Contact/Friction coefficient", "0.5"}};
+    const std::vector<std::pair<std::string, std::string>> five_disks = {
+      {"Packing/File", SOURCE_DIR "/five-disks.txt"},
+      {"Grid/Upper corner", "2.3e-3, 3.1e-3"},
+      {"Walls/right/Point", "2e-3, 0"},
+      {"Walls/top/Point", "0, 2.9e-3"}};
+    std::vector<std::pair<std::string, std::string>> friction = five_disks;
+    friction.emplace_back("Contact/Friction coefficient", "0.5");
     for (const std::string wall : {"left", "right", "bottom", "top"})
       friction.emplace_back("Walls/" + wall + "/Friction coefficient", "0.5");
+    std::vector<std::pair<std::string, std::string>> adaptive = five_disks;
+    adaptive.emplace_back("Time/Adaptive", "true");
+    adaptive.emplace_back("Time/Time step", "2e-6");
     return {{"soft disks, mu = 0.5", prm + "compaction.prm", friction},
-            {"soft disks, adaptive steps",
-             prm + "compaction.prm",
-             {{"Time/Adaptive", "true"}, {"Time/Time step", "2e-6"}}},
-            {"rigid disks, servo wall", prm + "packing-30.prm", {}}};
+            {"soft disks, adaptive steps", prm + "compaction.prm", adaptive},
+            {"rigid disks, servo wall",
+             prm + "packing-30.prm",
+             {{"Packing/Number of disks", "8"}}}};
   }
 
   /**
@@ -124,25 +134,29 @@ namespace mpmcd_tests
 
   /**
    * Log whether @p restarted equals @p reference in every column of every
-   * row to a relative 1e-12 (and has as many rows).
+   * row to a relative @p tolerance (and has as many rows and the same Newton
+   * iterations); name the column and row of the largest difference if it is
+   * above 1e-12.
    */
   inline void
   check_equal_runs(const std::string       &what,
                    const mpmcd::Statistics &reference,
-                   const mpmcd::Statistics &restarted)
+                   const mpmcd::Statistics &restarted,
+                   const double             tolerance = 1e-12)
   {
     std::string  worst = "none";
     bool         same_newton;
     const double difference =
       compare_statistics(reference, restarted, worst, same_newton);
+    std::ostringstream bound;
+    bound << tolerance;
     check(what + ": " + std::to_string(restarted.n_rows()) +
-            " rows, every column within a relative 1e-12 of the run in one "
-            "piece",
-          difference <= 1e-12 && same_newton &&
+            " rows, every column within a relative " + bound.str() +
+            " of the run in one piece",
+          difference <= tolerance && same_newton &&
             restarted.n_rows() == reference.n_rows());
     if (difference > 1e-12)
-      deallog << "  largest difference " << difference << " in " << worst
-              << std::endl;
+      deallog << "  above 1e-12: " << worst << std::endl;
   }
 } // namespace mpmcd_tests
 

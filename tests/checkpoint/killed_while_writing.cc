@@ -1,5 +1,5 @@
 // A run killed (SIGKILL) while writing a checkpoint restarts from the last
-// good one. A child process runs the soft-disk compaction with a checkpoint
+// good one. A child process runs the five-disk compaction with a checkpoint
 // every 4 steps and kills itself when half of its second checkpoint (step
 // 8) is written. Then: the child died of SIGKILL; checkpoint.bin is the
 // complete checkpoint of step 4 and the half-written checkpoint.bin.new is

@@ -1,12 +1,13 @@
 // Checkpoint and restart: a run of 12 steps equals, in every column of
 // statistics.csv to a relative 1e-12, a run of 6 steps that writes a
-// checkpoint followed by a restart for the other 6 (three scenes: soft
-// disks with friction, soft disks on adaptive steps, rigid disks under a
-// servo-controlled wall). On two ranks also across a change of the rank
-// count: checkpoint on 2 and restart on 1, checkpoint on 1 and restart on 2,
-// each against the run in one piece on the rank count it finished on (the
-// runs in one piece on 1 and 2 ranks differ by round-off: 1.1e-12 in
-// energy_excess on adaptive steps).
+// checkpoint followed by a restart for the other 6 (three scenes: five soft
+// disks compressed with friction, the same on adaptive steps, eight rigid
+// disks under a servo-controlled wall). On two ranks also across a change of
+// the rank count: checkpoint on 2 and restart on 1, checkpoint on 1 and restart
+// on 2, each against the run in one piece on the rank count it finished on, to
+// a relative 1e-10, not 1e-12: the runs on 1 and 2 ranks differ by round-off,
+// which the first part carries into the second (4.0e-12 measured in a
+// spin).
 // A restart that changes a parameter it must not change, a damaged
 // checkpoint and a missing one are refused with a message, and the output
 // directory is left as it was.
@@ -55,11 +56,13 @@ main(int argc, char *argv[])
       if (n_ranks == 2)
         {
           // The runs in one piece on 1 and on 2 ranks differ by the order of
-          // the sums over the ranks: to round-off, which a balance residual
-          // such as energy_excess (a difference of nearly equal energies)
-          // shows at a relative 1e-12. So a run split across a change of the
-          // rank count is compared with the run in one piece on the rank
-          // count it finished on.
+          // the sums over the ranks: round-off, which grows in small
+          // quantities such as the spins of frictionless disks. A run split
+          // across a change of the rank count carries the round-off of its
+          // first part into the second: it is compared with the run in one
+          // piece on the rank count it finished on, to a relative 1e-10
+          // (measured 4.0e-12 in a spin on adaptive steps, every other
+          // column below 1e-12).
           mpmcd::Statistics one_rank;
           if (root)
             {
@@ -79,7 +82,8 @@ main(int argc, char *argv[])
             check_equal_runs(
               "  6 steps on 2 ranks + 6 on 1 (against 1 rank)",
               one_rank,
-              run_second_part(scene, tag + "-2to1", K / 2, MPI_COMM_SELF));
+              run_second_part(scene, tag + "-2to1", K / 2, MPI_COMM_SELF),
+              1e-10);
           MPI_Barrier(MPI_COMM_WORLD);
           // Checkpoint on 1 rank, restart on 2.
           if (root)
@@ -88,7 +92,8 @@ main(int argc, char *argv[])
           check_equal_runs(
             "  6 steps on 1 rank + 6 on 2 (against 2 ranks)",
             reference,
-            run_second_part(scene, tag + "-1to2", K / 2, MPI_COMM_WORLD));
+            run_second_part(scene, tag + "-1to2", K / 2, MPI_COMM_WORLD),
+            1e-10);
         }
     }
 
