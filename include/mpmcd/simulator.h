@@ -8,6 +8,7 @@
 #include <mpmcd/grid/background_grid.h>
 #include <mpmcd/output/statistics.h>
 #include <mpmcd/scene/parameters.h>
+#include <mpmcd/time_integration/band_cholesky.h>
 #include <mpmcd/time_integration/newton_monitor.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -16,10 +17,11 @@
 #include <deal.II/base/timer.h>
 
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/trilinos_precondition.h>
-#include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
-#include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 
 #include <deal.II/particles/particle_handler.h>
@@ -126,13 +128,27 @@ namespace mpmcd
     Vector<double> contact_force;
     /** Velocity change of the contact impulses at the start of the step. */
     Vector<double> impulse_velocity;
-    /** Tangent K = K_material + 4/dt^2 M. */
-    TrilinosWrappers::SparseMatrix matrix;
-    /** Solver control of the linear solver. */
-    std::unique_ptr<SolverControl> control;
-    /** Factorisation of the tangent (direct solver). */
-    std::unique_ptr<TrilinosWrappers::SolverDirect> direct;
-    /** AMG preconditioner (iterative solver). */
+    /**
+     * The coupling of the tangent's entries (serial: the whole body). Built
+     * on the body's owner rank and on every rank that holds a share of the
+     * tangent (see Simulator::body_owner).
+     */
+    std::unique_ptr<SparsityPattern> sparsity;
+    /**
+     * Tangent K = K_material + 4/dt^2 M: complete on the owner rank after
+     * assemble_and_factorise_tangent(); released elsewhere.
+     */
+    std::unique_ptr<SparseMatrix<double>> matrix;
+    /**
+     * Band Cholesky factorisation of the tangent ('direct' where the band
+     * is narrow), on the owner rank.
+     */
+    std::unique_ptr<BandCholesky> band;
+    /** Sparse LU factorisation of the tangent (otherwise), on the owner. */
+    std::unique_ptr<SparseDirectUMFPACK> direct;
+    /** Serial copy of the tangent for the AMG preconditioner (cg-amg). */
+    std::unique_ptr<TrilinosWrappers::SparseMatrix> amg_matrix;
+    /** AMG preconditioner (cg-amg), on the owner rank. */
     std::unique_ptr<TrilinosWrappers::PreconditionAMG> amg;
     /** Whether the current matrix has been factorised. */
     bool factorised = false;
@@ -271,6 +287,14 @@ namespace mpmcd
      */
     const BodyField<dim> &
     get_body_field(const unsigned int b) const;
+
+    /**
+     * The rank that assembles the complete tangent of body @p b, factorises
+     * it and solves with it (for a rigid body: the rank that computes its
+     * share of the contact compliance).
+     */
+    unsigned int
+    body_owner(const unsigned int b) const;
 
     /**
      * The outline of body @p b (for tests).
@@ -454,7 +478,8 @@ namespace mpmcd
     point_half_width(const unsigned int b) const;
 
     /**
-     * Rebuild every body's compact node numbering from its points.
+     * Rebuild every body's compact node numbering from its points, and
+     * choose each body's owner rank (the rank with most of its points).
      */
     void
     setup_body_dofs();
@@ -605,12 +630,23 @@ namespace mpmcd
     assemble_and_factorise_tangent();
 
     /**
-     * Solve K x = f for body @p b (f, x replicated on all ranks).
+     * This rank's share of the solution of K x = f for body @p b (f
+     * replicated on all ranks): the solution on the body's owner rank, zero
+     * on the others; for a rigid body, the solution on every rank.
+     * reduce_over_owners() makes the shares whole.
      */
     void
     solve_linear(const unsigned int    b,
                  const Vector<double> &f,
                  Vector<double>       &x);
+
+    /**
+     * Sum the shares @p x of solve_linear() (one vector per body) over the
+     * ranks, in one exchange for all deformable bodies, so that every rank
+     * holds every solution.
+     */
+    void
+    reduce_over_owners(std::vector<Vector<double>> &x) const;
 
     /**
      * The compliance G = (2/dt) H K^{-1} H^T of the contacts.
@@ -857,7 +893,16 @@ namespace mpmcd
     std::vector<Outline<dim>>       outlines;
     types::particle_index           n_initial_particles;
 
-    std::vector<BodyField<dim>>      fields;
+    std::vector<BodyField<dim>> fields;
+    /**
+     * Per body: the rank that owns its tangent (body_owner()), whether its
+     * points lie on more than one rank (then the ranks' shares of the
+     * tangent are summed), and whether this rank holds some of its points.
+     * Set by setup_body_dofs() each step.
+     */
+    std::vector<unsigned int>        owner_rank;
+    std::vector<bool>                body_split;
+    std::vector<bool>                body_here;
     std::vector<RigidBodyState<dim>> rigid_states;
     std::vector<PointCache<dim>>     cache;
 

@@ -129,13 +129,11 @@ namespace mpmcd
                                        DynamicSparsityPattern    &dsp,
                                        const unsigned int         reach) const
   {
-    dsp.reinit(n_dofs(), n_dofs(), owned);
+    dsp.reinit(n_dofs(), n_dofs());
     const int                            r = reach;
     std::vector<types::global_dof_index> columns;
     for (unsigned int k = 0; k < n_nodes(); ++k)
       {
-        if (!owned.is_element(k * dim))
-          continue;
         const auto center = grid.node_coordinates(nodes[k]);
         columns.clear();
         std::array<int, dim> offset;

@@ -77,14 +77,43 @@ namespace mpmcd
 
 
 
+  namespace
+  {
+    /**
+     * The first block of @p column whose row contact is not below @p c2.
+     */
+    template <typename Iterator>
+    Iterator
+    find_row(Iterator begin, Iterator end, const unsigned int c2)
+    {
+      return std::lower_bound(begin,
+                              end,
+                              c2,
+                              [](const auto &entry, const unsigned int c) {
+                                return entry.first < c;
+                              });
+    }
+  } // namespace
+
+
+
+  const std::array<double, 4> *
+  ContactCompliance::block(const unsigned int c2, const unsigned int c) const
+  {
+    AssertIndexRange(c, columns.size());
+    const auto it = find_row(columns[c].begin(), columns[c].end(), c2);
+    return it == columns[c].end() || it->first != c2 ? nullptr : &it->second;
+  }
+
+
+
   double
   ContactCompliance::operator()(const unsigned int i,
                                 const unsigned int j) const
   {
     AssertIndexRange(i, n_rows);
-    AssertIndexRange(j / 2, columns.size());
-    const auto it = columns[j / 2].find(i / 2);
-    return it == columns[j / 2].end() ? 0. : it->second[2 * (i % 2) + j % 2];
+    const std::array<double, 4> *b = block(i / 2, j / 2);
+    return b == nullptr ? 0. : (*b)[2 * (i % 2) + j % 2];
   }
 
 
@@ -94,12 +123,63 @@ namespace mpmcd
   {
     AssertIndexRange(i, n_rows);
     AssertIndexRange(j / 2, columns.size());
-    auto it = columns[j / 2].find(i / 2);
-    if (it == columns[j / 2].end())
-      it = columns[j / 2]
-             .emplace(i / 2, std::array<double, 4>{{0, 0, 0, 0}})
-             .first;
-    return it->second[2 * (i % 2) + j % 2];
+    Column    &column = columns[j / 2];
+    const auto it     = find_row(column.begin(), column.end(), i / 2);
+    if (it != column.end() && it->first == i / 2)
+      return it->second[2 * (i % 2) + j % 2];
+    return column.emplace(it, i / 2, std::array<double, 4>{{0, 0, 0, 0}})
+      ->second[2 * (i % 2) + j % 2];
+  }
+
+
+
+  void
+  ContactCompliance::add(
+    const std::vector<std::pair<unsigned int, unsigned int>> &directions,
+    const double                                             *values,
+    const double                                              factor)
+  {
+    Assert(std::is_sorted(directions.begin(), directions.end()),
+           ExcInternalError());
+    const unsigned int        m = directions.size();
+    std::vector<unsigned int> rows;
+    for (const auto &[c, r] : directions)
+      if (rows.empty() || rows.back() != c)
+        rows.push_back(c);
+
+    Column merged;
+    for (unsigned int j = 0; j < m; ++j)
+      {
+        const auto [c, r] = directions[j];
+        AssertIndexRange(c, columns.size());
+        Column &column = columns[c];
+        // Make room for every row contact of the block, in order.
+        if (r == 0 || j == 0 || directions[j - 1].first != c)
+          {
+            merged.clear();
+            merged.reserve(column.size() + rows.size());
+            auto it = column.begin();
+            for (const unsigned int c2 : rows)
+              {
+                for (; it != column.end() && it->first < c2; ++it)
+                  merged.push_back(*it);
+                if (it != column.end() && it->first == c2)
+                  merged.push_back(*it++);
+                else
+                  merged.emplace_back(c2, std::array<double, 4>{{0, 0, 0, 0}});
+              }
+            merged.insert(merged.end(), it, column.end());
+            column.swap(merged);
+          }
+        auto it = column.begin();
+        for (unsigned int i = 0; i < m; ++i)
+          {
+            const auto [c2, r2] = directions[i];
+            while (it->first < c2)
+              ++it;
+            it->second[2 * r2 + r] += factor * values[i * m + j];
+          }
+      }
   }
 
 
@@ -173,14 +253,14 @@ namespace mpmcd
         double max_change = 0, max_force = 0;
         for (unsigned int c = 0; c < n; ++c)
           {
-            const unsigned int in = 2 * c, it = 2 * c + 1;
-            const double       old_n = forces[in], old_t = forces[it];
-            const auto        &column = G.column(c);
-            const auto         self   = column.find(c);
+            const unsigned int           in = 2 * c, it = 2 * c + 1;
+            const double                 old_n = forces[in], old_t = forces[it];
+            const auto                  &column = G.column(c);
+            const std::array<double, 4> *self   = G.block(c, c);
             // A contact on no mass has no compliance and takes no force.
-            if (self == column.end() || self->second[0] <= 0)
+            if (self == nullptr || (*self)[0] <= 0)
               continue;
-            const std::array<double, 4> &d = self->second;
+            const std::array<double, 4> &d = *self;
             // Velocity without this contact's own contribution.
             const double w_n  = v[in] - d[0] * old_n - d[1] * old_t;
             const double w_t  = v[it] - d[2] * old_n - d[3] * old_t;

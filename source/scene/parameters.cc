@@ -342,10 +342,13 @@ namespace mpmcd
       prm.declare_entry(
         "Linear solver",
         "direct",
-        Patterns::Selection("direct|cg-amg"),
-        "Solver for each body's tangent system: 'direct' (Trilinos Amesos "
-        "KLU factorisation, reused for the contact compliance) or 'cg-amg' "
-        "(conjugate gradients with Trilinos ML algebraic multigrid).");
+        Patterns::Selection("direct|umfpack|cg-amg"),
+        "Solver for each body's tangent system, on the rank that owns the "
+        "body: 'direct' (a factorisation, reused for the contact compliance's "
+        "solves: band Cholesky in the grid's node order where the band is "
+        "narrow and the tangent positive definite, UMFPACK sparse LU "
+        "otherwise), 'umfpack' (always UMFPACK) or 'cg-amg' (conjugate "
+        "gradients with Trilinos ML algebraic multigrid).");
       prm.declare_entry("Linear solver tolerance",
                         "1e-12",
                         Patterns::Double(0),

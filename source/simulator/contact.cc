@@ -1,5 +1,7 @@
 #include <mpmcd/simulator.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -444,37 +446,92 @@ namespace mpmcd
       return sign > 0 ? contacts[c].nodes_a : contacts[c].nodes_b;
     };
 
+    // Per body, the directions (c, r) it needs: the normal of every
+    // contact, the tangent of the frictional ones (with mu = 0 the
+    // tangential rows and columns stay zero: no friction work). Each body's
+    // block of G is computed by its owner rank; the values travel in one
+    // exchange, in the order in which every rank adds them to G.
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    std::vector<std::vector<std::pair<unsigned int, unsigned int>>> directions(
+      fields.size());
+    std::size_t n_values = 0;
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
-        const unsigned int nd = fields[b].dofs.n_dofs();
-        Vector<double>     rhs(nd), x;
         for (const auto &[c, sign] : touching[b])
-          for (unsigned int r = 0; r < 2; ++r)
-            {
-              // No friction, no tangential column.
-              if (r == 1 && contacts[c].friction == 0)
-                continue;
-              const Tensor<1, dim> &dir =
-                r == 0 ? contacts[c].normal : contacts[c].tangent;
-              rhs = 0;
-              for (const auto &[k, w] : nodes_of(c, sign))
-                for (unsigned int d = 0; d < dim; ++d)
-                  rhs[k * dim + d] += sign * w * dir[d];
-              solve_linear(b, rhs, x);
+          {
+            (void)sign;
+            directions[b].emplace_back(c, 0);
+            if (contacts[c].friction != 0)
+              directions[b].emplace_back(c, 1);
+          }
+        n_values += directions[b].size() * directions[b].size();
+      }
+    std::vector<double> values(n_values, 0.);
 
-              for (const auto &[c2, sign2] : touching[b])
-                for (unsigned int r2 = 0; r2 < 2; ++r2)
-                  {
-                    const Tensor<1, dim> &dir2 =
-                      r2 == 0 ? contacts[c2].normal : contacts[c2].tangent;
-                    double value = 0;
-                    for (const auto &[k2, w2] : nodes_of(c2, sign2))
-                      for (unsigned int d = 0; d < dim; ++d)
-                        value += sign2 * w2 * dir2[d] * x[k2 * dim + d];
-                    contact_problem.compliance(2 * c2 + r2, 2 * c + r) +=
-                      2 / dt * value;
-                  }
-            }
+    std::size_t offset = 0;
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        const unsigned int m = directions[b].size();
+        if (owner_rank[b] == rank && m > 0)
+          {
+            // The unit force of each direction on the body's nodes.
+            const unsigned int          nd = fields[b].dofs.n_dofs();
+            std::vector<Vector<double>> h(m, Vector<double>(nd)), x(m);
+            for (unsigned int i = 0; i < m; ++i)
+              {
+                const auto [c, r]          = directions[b][i];
+                const double          sign = contacts[c].body_a == b ? 1. : -1.;
+                const Tensor<1, dim> &dir =
+                  r == 0 ? contacts[c].normal : contacts[c].tangent;
+                for (const auto &[k, w] : nodes_of(c, sign))
+                  for (unsigned int d = 0; d < dim; ++d)
+                    h[i][k * dim + d] += sign * w * dir[d];
+              }
+            // With a Cholesky factor K = L L^T, G = (L^{-1} H)^T (L^{-1} H):
+            // one forward solve per direction. Otherwise h_i . K^{-1} h_j.
+            const BandCholesky       *band = fields[b].band.get();
+            std::vector<unsigned int> first(m, 0);
+            for (unsigned int j = 0; j < m; ++j)
+              if (band != nullptr)
+                first[j] = band->forward_solve(x[j], h[j]);
+              else
+                solve_linear(b, h[j], x[j]);
+            for (unsigned int j = 0; j < m; ++j)
+              for (unsigned int i = 0; i < m; ++i)
+                {
+                  double value = 0;
+                  if (band != nullptr)
+                    {
+                      if (i < j)
+                        value = values[offset + j * m + i];
+                      else
+                        for (unsigned int k = std::max(first[i], first[j]);
+                             k < nd;
+                             ++k)
+                          value += x[i][k] * x[j][k];
+                    }
+                  else
+                    value = h[i] * x[j];
+                  values[offset + i * m + j] = value;
+                }
+          }
+        offset += m * m;
+      }
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 &&
+        !values.empty())
+      Utilities::MPI::sum(ArrayView<const double>(values.data(), values.size()),
+                          mpi_communicator,
+                          ArrayView<double>(values.data(), values.size()));
+
+    offset = 0;
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        const unsigned int m = directions[b].size();
+        contact_problem.compliance.add(directions[b],
+                                       values.data() + offset,
+                                       2 / dt);
+        offset += m * m;
       }
   }
 

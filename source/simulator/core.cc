@@ -614,6 +614,16 @@ namespace mpmcd
 
 
   template <int dim>
+  unsigned int
+  Simulator<dim>::body_owner(const unsigned int b) const
+  {
+    AssertIndexRange(b, owner_rank.size());
+    return owner_rank[b];
+  }
+
+
+
+  template <int dim>
   const Outline<dim> &
   Simulator<dim>::get_outline(const unsigned int b) const
   {

@@ -106,6 +106,7 @@ namespace mpmcd
           TimerOutput::Scope t(*timer, "3 linear solve");
           for (unsigned int b = 0; b < nb; ++b)
             solve_linear(b, fields[b].residual, free_increment[b]);
+          reduce_over_owners(free_increment);
         }
 
         bool contact_converged = true;
@@ -149,17 +150,21 @@ namespace mpmcd
 
         double norm_square = 0, energy = 0, u_square = 0;
         {
-          TimerOutput::Scope t(*timer, "3 linear solve");
+          TimerOutput::Scope          t(*timer, "3 linear solve");
+          std::vector<Vector<double>> correction(nb);
+          for (unsigned int b = 0; b < nb; ++b)
+            if (!contacts.empty() && fields[b].contact_force.l2_norm() > 0)
+              solve_linear(b, fields[b].contact_force, correction[b]);
+            else
+              correction[b].reinit(fields[b].contact_force.size());
+          if (!contacts.empty())
+            reduce_over_owners(correction);
           for (unsigned int b = 0; b < nb; ++b)
             {
               BodyField<dim> &field = fields[b];
               increment[b]          = free_increment[b];
-              if (!contacts.empty() && field.contact_force.l2_norm() > 0)
-                {
-                  Vector<double> correction;
-                  solve_linear(b, field.contact_force, correction);
-                  increment[b] += correction;
-                }
+              if (!contacts.empty())
+                increment[b] += correction[b];
               field.displacement += increment[b];
               norm_square += increment[b].norm_sqr();
               u_square += field.displacement.norm_sqr();
@@ -370,35 +375,53 @@ namespace mpmcd
   {
     using P                  = PointProperty<dim>;
     const unsigned int reach = parameters.shape_functions == "gimp" ? 2 : 1;
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
 
+    // A body's tangent is assembled where its points are and summed on its
+    // owner; every rank builds the pattern of a body whose points are on
+    // several ranks, so that all take part in the one exchange. The pattern
+    // is built once a step and kept over the Newton iterations.
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
         BodyField<dim> &field = fields[b];
+        field.band.reset();
+        field.direct.reset();
+        field.amg.reset();
+        field.amg_matrix.reset();
         if (is_rigid(b))
           {
             field.factorised = true;
             continue;
           }
-        DynamicSparsityPattern dsp;
+        if (!body_split[b] && owner_rank[b] != rank)
+          continue;
+        if (field.matrix)
+          {
+            *field.matrix = 0;
+            continue;
+          }
+        DynamicSparsityPattern dsp(field.dofs.n_dofs());
         field.dofs.make_sparsity_pattern(grid, dsp, reach);
-        field.matrix.reinit(field.dofs.locally_owned_dofs(),
-                            field.dofs.locally_owned_dofs(),
-                            dsp,
-                            mpi_communicator);
+        field.sparsity = std::make_unique<SparsityPattern>();
+        field.sparsity->copy_from(dsp);
+        field.matrix = std::make_unique<SparseMatrix<double>>(*field.sparsity);
       }
 
-    FullMatrix<double>                   local;
-    std::vector<types::global_dof_index> indices;
+    constexpr unsigned int max_support = BackgroundGrid<dim>::max_support;
+    std::array<unsigned int, max_support>                  order;
+    std::array<types::global_dof_index, max_support * dim> columns;
+    std::array<double, max_support * dim>                  row;
     for (const auto &particle : particle_handler)
       {
         const PointCache<dim> &c = cache[particle.get_local_index()];
         if (is_rigid(c.body))
           continue;
-        const unsigned int nc = c.n_nodes;
-        local.reinit(nc * dim, nc * dim);
-        indices.resize(nc * dim);
-        BodyField<dim> &field = fields[c.body];
-        const auto      props = particle.get_properties();
+        const unsigned int nc    = c.n_nodes;
+        BodyField<dim>    &field = fields[c.body];
+        const auto         props = particle.get_properties();
 
         MaterialState<dim> state;
         state.displacement_gradient = c.displacement_gradient;
@@ -414,52 +437,123 @@ namespace mpmcd
           parameters.bodies[c.body].material->step_tangent(state);
         const double V = props[P::volume];
 
-        for (unsigned int a = 0; a < nc; ++a)
-          for (unsigned int i = 0; i < dim; ++i)
-            {
-              indices[a * dim + i] = c.nodes[a] * dim + i;
-              for (unsigned int b = 0; b < nc; ++b)
+        // The point's nodes in increasing order, so that each row goes into
+        // the matrix by a merge with its sorted columns.
+        for (unsigned int v = 0; v < nc; ++v)
+          {
+            unsigned int w = v;
+            for (; w > 0 && c.nodes[order[w - 1]] > c.nodes[v]; --w)
+              order[w] = order[w - 1];
+            order[w] = v;
+          }
+        for (unsigned int q = 0; q < nc; ++q)
+          for (unsigned int k = 0; k < dim; ++k)
+            columns[q * dim + k] = c.nodes[order[q]] * dim + k;
+
+        // K_ab,ik = V sum_jl g_a,j C_ijkl g_b,l, through T = g_a . C.
+        for (unsigned int p = 0; p < nc; ++p)
+          {
+            const Tensor<1, dim> &ga = c.gradients[order[p]];
+            Tensor<3, dim>        T;
+            for (unsigned int i = 0; i < dim; ++i)
+              for (unsigned int j = 0; j < dim; ++j)
                 for (unsigned int k = 0; k < dim; ++k)
+                  for (unsigned int l = 0; l < dim; ++l)
+                    T[i][k][l] += ga[j] * C[i][j][k][l];
+            for (unsigned int i = 0; i < dim; ++i)
+              {
+                for (unsigned int q = 0; q < nc; ++q)
                   {
-                    double value = 0;
-                    for (unsigned int j = 0; j < dim; ++j)
-                      for (unsigned int l = 0; l < dim; ++l)
-                        value +=
-                          c.gradients[a][j] * C[i][j][k][l] * c.gradients[b][l];
-                    local(a * dim + i, b * dim + k) = V * value;
+                    const Tensor<1, dim> &gb = c.gradients[order[q]];
+                    for (unsigned int k = 0; k < dim; ++k)
+                      row[q * dim + k] = V * (T[i][k] * gb);
                   }
+                field.matrix->add(columns[p * dim + i],
+                                  nc * dim,
+                                  columns.data(),
+                                  row.data(),
+                                  false,
+                                  true);
+              }
+          }
+      }
+
+    // One exchange of the entries of all tangents split over ranks.
+    if (n_ranks > 1)
+      {
+        std::vector<double> values;
+        for (unsigned int b = 0; b < fields.size(); ++b)
+          if (body_split[b] && !is_rigid(b))
+            for (auto it = fields[b].matrix->begin();
+                 it != fields[b].matrix->end();
+                 ++it)
+              values.push_back(it->value());
+        if (!values.empty())
+          Utilities::MPI::sum(ArrayView<const double>(values.data(),
+                                                      values.size()),
+                              mpi_communicator,
+                              ArrayView<double>(values.data(), values.size()));
+        std::size_t k = 0;
+        for (unsigned int b = 0; b < fields.size(); ++b)
+          if (body_split[b] && !is_rigid(b))
+            {
+              BodyField<dim> &field = fields[b];
+              if (owner_rank[b] != rank)
+                {
+                  k += field.sparsity->n_nonzero_elements();
+                  continue;
+                }
+              for (auto it = field.matrix->begin(); it != field.matrix->end();
+                   ++it)
+                it->value() = values[k++];
             }
-        field.matrix.add(indices, local);
       }
 
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
         BodyField<dim> &field = fields[b];
-        if (is_rigid(b))
-          continue;
-        for (const auto i : field.dofs.locally_owned_dofs())
-          field.matrix.add(i, i, 4 / (dt * dt) * field.mass[i]);
-        field.matrix.compress(VectorOperation::add);
-
-        field.control =
-          std::make_unique<SolverControl>(10000, 1e-300, false, false);
-        if (parameters.linear_solver == "direct")
+        if (is_rigid(b) || owner_rank[b] != rank)
           {
-            field.direct = std::make_unique<TrilinosWrappers::SolverDirect>(
-              *field.control,
-              TrilinosWrappers::SolverDirect::AdditionalData(false,
-                                                             "Amesos_Klu"));
-            field.direct->initialize(field.matrix);
+            field.factorised = true;
+            continue;
+          }
+        for (unsigned int i = 0; i < field.dofs.n_dofs(); ++i)
+          field.matrix->add(i, i, 4 / (dt * dt) * field.mass[i]);
+
+        if (field.dofs.n_dofs() == 0)
+          ;
+        else if (parameters.linear_solver != "cg-amg")
+          {
+            // A band Cholesky where its cost n kd^2 stays small (about
+            // 10 ms), and a symmetric positive definite tangent; sparse LU
+            // otherwise.
+            const double n  = field.dofs.n_dofs();
+            const double kd = BandCholesky::half_bandwidth(*field.matrix);
+            if (parameters.linear_solver == "direct" &&
+                n * (kd + 1) * (kd + 1) <= 2.5e7)
+              {
+                field.band = std::make_unique<BandCholesky>();
+                if (!field.band->factorize(*field.matrix))
+                  field.band.reset();
+              }
+            if (!field.band)
+              {
+                field.direct = std::make_unique<SparseDirectUMFPACK>();
+                field.direct->initialize(*field.matrix);
+              }
           }
         else
           {
+            field.amg_matrix =
+              std::make_unique<TrilinosWrappers::SparseMatrix>();
+            field.amg_matrix->reinit(*field.matrix);
             field.amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
             TrilinosWrappers::PreconditionAMG::AdditionalData data;
             data.elliptic              = true;
             data.higher_order_elements = false;
             data.smoother_sweeps       = 2;
             data.aggregation_threshold = 0.02;
-            field.amg->initialize(field.matrix, data);
+            field.amg->initialize(*field.amg_matrix, data);
           }
         field.factorised = true;
       }
@@ -475,7 +569,6 @@ namespace mpmcd
   {
     BodyField<dim> &field = fields[b];
     Assert(field.factorised, ExcInternalError());
-    const IndexSet &owned = field.dofs.locally_owned_dofs();
     x.reinit(f.size());
     if (f.size() == 0)
       return;
@@ -489,29 +582,44 @@ namespace mpmcd
         rigid_to_nodes(b, q, x);
         return;
       }
+    if (owner_rank[b] != Utilities::MPI::this_mpi_process(mpi_communicator))
+      return;
 
-    TrilinosWrappers::MPI::Vector rhs(owned, mpi_communicator);
-    TrilinosWrappers::MPI::Vector solution(owned, mpi_communicator);
-    for (const auto i : owned)
-      rhs[i] = f[i];
-    rhs.compress(VectorOperation::insert);
-
-    if (parameters.linear_solver == "direct")
-      field.direct->solve(solution, rhs);
+    if (field.band)
+      field.band->vmult(x, f);
+    else if (field.direct)
+      field.direct->vmult(x, f);
     else
       {
         ReductionControl control(
           10000, 1e-300, parameters.linear_tolerance, false, false);
-        SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
-        cg.solve(field.matrix, solution, rhs, *field.amg);
+        SolverCG<Vector<double>> cg(control);
+        cg.solve(*field.matrix, x, f, *field.amg);
       }
+  }
 
-    for (const auto i : owned)
-      x[i] = solution[i];
-    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
-      Utilities::MPI::sum(ArrayView<const double>(x.begin(), x.size()),
-                          mpi_communicator,
-                          ArrayView<double>(x.begin(), x.size()));
+
+
+  template <int dim>
+  void
+  Simulator<dim>::reduce_over_owners(std::vector<Vector<double>> &x) const
+  {
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) == 1)
+      return;
+    std::vector<double> values;
+    for (unsigned int b = 0; b < x.size(); ++b)
+      if (!is_rigid(b))
+        values.insert(values.end(), x[b].begin(), x[b].end());
+    if (values.empty())
+      return;
+    Utilities::MPI::sum(ArrayView<const double>(values.data(), values.size()),
+                        mpi_communicator,
+                        ArrayView<double>(values.data(), values.size()));
+    std::size_t k = 0;
+    for (unsigned int b = 0; b < x.size(); ++b)
+      if (!is_rigid(b))
+        for (auto &v : x[b])
+          v = values[k++];
   }
 
 
@@ -522,10 +630,10 @@ namespace mpmcd
   {
     std::vector<Vector<double>> v(f.size());
     for (unsigned int b = 0; b < f.size(); ++b)
-      {
-        solve_linear(b, f[b], v[b]);
-        v[b] *= 2 / dt;
-      }
+      solve_linear(b, f[b], v[b]);
+    reduce_over_owners(v);
+    for (auto &vb : v)
+      vb *= 2 / dt;
     return v;
   }
 

@@ -49,11 +49,13 @@ namespace mpmcd
     std::array<NodeIndex, BackgroundGrid<dim>::max_support>      nodes;
     std::array<double, BackgroundGrid<dim>::max_support>         values;
     std::array<Tensor<1, dim>, BackgroundGrid<dim>::max_support> gradients;
+    std::vector<unsigned int> n_local_points(n, 0);
     for (const auto &particle : particle_handler)
       {
         const auto         props = particle.get_properties();
         const unsigned int b =
           static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
+        ++n_local_points[b];
         const unsigned int k = grid.point_support(particle.get_location(),
                                                   point_half_width(b),
                                                   nodes,
@@ -99,6 +101,40 @@ namespace mpmcd
         field.contact_force.reinit(n_dofs);
         field.impulse_velocity.reinit(n_dofs);
         field.factorised = false;
+        field.band.reset();
+        field.direct.reset();
+        field.amg.reset();
+        field.amg_matrix.reset();
+        field.matrix.reset();
+        field.sparsity.reset();
+      }
+
+    // Owners: the rank with most of a body's points (the lowest of equals)
+    // factorises its tangent; a rigid body's compliance share goes round.
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    owner_rank.assign(n, 0);
+    body_split.assign(n, false);
+    body_here.resize(n);
+    for (unsigned int b = 0; b < n; ++b)
+      body_here[b] = n_local_points[b] > 0;
+    if (n_ranks > 1)
+      {
+        const auto counts =
+          Utilities::MPI::all_gather(mpi_communicator, n_local_points);
+        for (unsigned int b = 0; b < n; ++b)
+          {
+            unsigned int n_holding = 0;
+            for (unsigned int r = 0; r < n_ranks; ++r)
+              {
+                n_holding += counts[r][b] > 0 ? 1 : 0;
+                if (counts[r][b] > counts[owner_rank[b]][b])
+                  owner_rank[b] = r;
+              }
+            body_split[b] = n_holding > 1;
+            if (is_rigid(b))
+              owner_rank[b] = b % n_ranks;
+          }
       }
   }
 

@@ -157,8 +157,8 @@ namespace
         max_G = std::max(max_G, std::abs(G(i, j)));
 
     double probe_error = 0, solve_error = 0;
-    // Without friction the tangential columns are not assembled (no
-    // tangential force can arise): probe the normal columns only.
+    // Without friction the tangential columns and rows are not assembled
+    // (no tangential force can arise): probe the normal block only.
     const unsigned int n_directions = frictional ? 2 : 1;
     for (unsigned int c = 0; c < n; ++c)
       for (unsigned int r = 0; r < n_directions; ++r)
@@ -171,9 +171,10 @@ namespace
           const std::vector<Vector<double>> response =
             sim.velocity_response({f});
 
-          // Projected back onto every contact.
+          // Projected back onto every contact (without friction, onto the
+          // normals: the tangential rows are not assembled either).
           for (unsigned int c2 = 0; c2 < n; ++c2)
-            for (unsigned int r2 = 0; r2 < 2; ++r2)
+            for (unsigned int r2 = 0; r2 < n_directions; ++r2)
               {
                 double value = 0;
                 for (const auto &[k, w] : contacts[c2].nodes_a)
@@ -185,17 +186,19 @@ namespace
                            std::abs(value - G(2 * c2 + r2, 2 * c + r)));
               }
 
-          // The response solves K (dt/2 v) = f.
-          const IndexSet               &owned = field.dofs.locally_owned_dofs();
-          TrilinosWrappers::MPI::Vector x(owned, MPI_COMM_WORLD),
-            Kx(owned, MPI_COMM_WORLD);
-          for (const auto i : owned)
-            x[i] = dt / 2 * response[0][i];
-          x.compress(VectorOperation::insert);
-          field.matrix.vmult(Kx, x);
+          // The response solves K (dt/2 v) = f, on the rank that holds the
+          // body's complete tangent.
           double local = 0;
-          for (const auto i : owned)
-            local = std::max(local, std::abs(Kx[i] - f[i]));
+          if (sim.body_owner(0) ==
+              Utilities::MPI::this_mpi_process(MPI_COMM_WORLD))
+            {
+              Vector<double> x(f.size()), Kx(f.size());
+              for (unsigned int i = 0; i < x.size(); ++i)
+                x[i] = dt / 2 * response[0][i];
+              field.matrix->vmult(Kx, x);
+              for (unsigned int i = 0; i < x.size(); ++i)
+                local = std::max(local, std::abs(Kx[i] - f[i]));
+            }
           solve_error =
             std::max(solve_error, Utilities::MPI::max(local, MPI_COMM_WORLD));
         }
@@ -240,8 +243,9 @@ namespace
                        worst_ratio <= 1 + 1e-12);
 
     // The contact problem is the step's: the end-of-step relative velocities
-    // of the nodes (against the walls' velocities) are v_free + G f, and
-    // satisfy Signorini and Coulomb with the step's bounds.
+    // of the nodes (against the walls' velocities) are v_free + G f (without
+    // friction only the normal ones: the tangential rows are not assembled),
+    // and satisfy Signorini and Coulomb with the step's bounds.
     const auto    &problem = sim.get_contact_problem();
     Vector<double> v(problem.free_velocity);
     G.vmult_add(v, forces);
@@ -252,7 +256,7 @@ namespace
         for (const auto &[k, w] : contacts[c].nodes_a)
           for (unsigned int d = 0; d < dim; ++d)
             rel[d] += w * field.velocity[k * dim + d];
-        for (unsigned int r = 0; r < 2; ++r)
+        for (unsigned int r = 0; r < n_directions; ++r)
           {
             consistency =
               std::max(consistency,

@@ -81,13 +81,15 @@ namespace mpmcd
     cells() const;
 
     /**
-     * The dofs owned by this rank.
+     * The dofs whose nodes this rank writes in the grid output (contiguous
+     * blocks, one per rank).
      */
     const IndexSet &
     locally_owned_dofs() const;
 
     /**
-     * The coupling of the dofs: every pair of the body's nodes at most
+     * The coupling of the dofs (all rows, on every rank): every pair of the
+     * body's nodes at most
      * @p reach nodes apart in each direction (1 for Q1 shape functions,
      * whose points couple the nodes of one cell; 2 for GIMP, whose points
      * reach 3 nodes per direction).

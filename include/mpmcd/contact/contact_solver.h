@@ -22,10 +22,10 @@ namespace mpmcd
   {
   public:
     /**
-     * One column of blocks: for each coupled contact c2, the block
-     * G(2 c2 + r2, 2 c + r) stored at [2 r2 + r].
+     * One column of blocks: for each coupled contact c2, in increasing
+     * order, the block G(2 c2 + r2, 2 c + r) stored at [2 r2 + r].
      */
-    using Column = std::map<unsigned int, std::array<double, 4>>;
+    using Column = std::vector<std::pair<unsigned int, std::array<double, 4>>>;
 
     /**
      * Make an empty (zero) m x n compliance; m = n = 2 n_contacts.
@@ -56,6 +56,23 @@ namespace mpmcd
      */
     double &
     operator()(const unsigned int i, const unsigned int j);
+
+    /**
+     * Add @p factor times the dense block of one body: entry (i, j) of the
+     * m x m row-major @p values belongs to row 2 c_i + r_i and column
+     * 2 c_j + r_j, with (c, r) = @p directions[i] sorted by (c, r).
+     */
+    void
+    add(const std::vector<std::pair<unsigned int, unsigned int>> &directions,
+        const double                                             *values,
+        const double                                              factor);
+
+    /**
+     * The block G(2 c2 + ., 2 c + .) of column @p c, or nullptr where none
+     * is stored.
+     */
+    const std::array<double, 4> *
+    block(const unsigned int c2, const unsigned int c) const;
 
     /**
      * v += G f.
@@ -107,9 +124,9 @@ namespace mpmcd
     }
 
     /**
-     * The compliance G, 2 n_contacts x 2 n_contacts: symmetric, except that
-     * the tangential columns of frictionless contacts are left zero (never
-     * used).
+     * The compliance G, 2 n_contacts x 2 n_contacts: symmetric; the
+     * tangential rows and columns of frictionless contacts are left zero
+     * (never used).
      */
     ContactCompliance compliance;
     /** Free relative velocities, 2 n_contacts. */

@@ -1,0 +1,74 @@
+#ifndef mpmcd_time_integration_band_cholesky_h
+#define mpmcd_time_integration_band_cholesky_h
+
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <vector>
+
+namespace mpmcd
+{
+  using namespace dealii;
+
+  /**
+   * A Cholesky factorisation K = L L^T of a symmetric positive definite
+   * sparse matrix in band storage (the algorithm of LAPACK's dpbtf2). A body's
+   * nodes are numbered in the grid's lexicographic order, so that the
+   * tangent of a compact body has a narrow band: a few grid rows of nodes.
+   * For such a band the factorisation and each of the contact compliance's
+   * many solves cost far less than a general sparse LU.
+   */
+  class BandCholesky
+  {
+  public:
+    /**
+     * The half bandwidth max |i - j| over the stored entries of @p matrix.
+     */
+    static unsigned int
+    half_bandwidth(const SparseMatrix<double> &matrix);
+
+    /**
+     * Factorise @p matrix. Returns false, and leaves the object empty, if
+     * the matrix is not symmetric to a relative 1e-12 of its largest entry
+     * or not positive definite (the caller then uses another solver).
+     */
+    bool
+    factorize(const SparseMatrix<double> &matrix);
+
+    /**
+     * x = K^{-1} f.
+     */
+    void
+    vmult(Vector<double> &x, const Vector<double> &f) const;
+
+    /**
+     * y = L^{-1} f, the forward half of a solve, so that
+     * f_1 . K^{-1} f_2 = y_1 . y_2. Starts at the first nonzero entry of
+     * @p f (the entries of y before it are zero); returns its index.
+     */
+    unsigned int
+    forward_solve(Vector<double> &y, const Vector<double> &f) const;
+
+    /**
+     * Size of the matrix.
+     */
+    unsigned int
+    n() const;
+
+    /**
+     * The half bandwidth of the factorised matrix.
+     */
+    unsigned int
+    bandwidth() const;
+
+  private:
+    /** Number of rows. */
+    unsigned int n_rows = 0;
+    /** Half bandwidth kd. */
+    unsigned int kd = 0;
+    /** The factor L in LAPACK lower band storage, (kd + 1) x n. */
+    std::vector<double> band;
+  };
+} // namespace mpmcd
+
+#endif

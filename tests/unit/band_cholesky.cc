@@ -1,0 +1,199 @@
+// The band Cholesky factorisation of a body's tangent
+// (time_integration/band_cholesky.h):
+//  * on a tangent-like matrix (a grid's 2D elasticity-like stencil of
+//    coupled nodes, plus a lumped mass, with random symmetric entries):
+//    the half bandwidth is the pattern's, K x = f to 1e-12, and the
+//    forward half gives f_1 . K^{-1} f_2 = y_1 . y_2 to 1e-12, y starting
+//    at f's first nonzero;
+//  * a diagonal matrix is solved to round-off (x = f / d to 4e-16);
+//  * a matrix that is not symmetric, or not positive definite, is refused,
+//    so that the caller falls back to the sparse LU.
+
+#include <mpmcd/time_integration/band_cholesky.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "../tests.h"
+
+using namespace dealii;
+
+namespace
+{
+  // Nodes of an nx x ny grid, numbered y fastest as a body's nodes are,
+  // each coupled to the nodes at most @p reach apart in each direction,
+  // two dofs per node.
+  void
+  make_pattern(const unsigned int nx,
+               const unsigned int ny,
+               const int          reach,
+               SparsityPattern   &sparsity)
+  {
+    const unsigned int     n = 2 * nx * ny;
+    DynamicSparsityPattern dsp(n, n);
+    for (unsigned int x = 0; x < nx; ++x)
+      for (unsigned int y = 0; y < ny; ++y)
+        for (int dx = -reach; dx <= reach; ++dx)
+          for (int dy = -reach; dy <= reach; ++dy)
+            {
+              const int x2 = int(x) + dx, y2 = int(y) + dy;
+              if (x2 < 0 || y2 < 0 || x2 >= int(nx) || y2 >= int(ny))
+                continue;
+              for (unsigned int d = 0; d < 2; ++d)
+                for (unsigned int e = 0; e < 2; ++e)
+                  dsp.add(2 * (x * ny + y) + d, 2 * (x2 * ny + y2) + e);
+            }
+    sparsity.copy_from(dsp);
+  }
+
+
+
+  // Random symmetric entries on the pattern, made positive definite by a
+  // dominant diagonal (the 4/dt^2 M of a tangent).
+  void
+  fill_spd(SparseMatrix<double> &K, std::mt19937 &rng)
+  {
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (unsigned int i = 0; i < K.m(); ++i)
+      for (auto it = K.begin(i); it != K.end(i); ++it)
+        if (it->column() < i)
+          {
+            const double v = u(rng);
+            it->value()    = v;
+            K.set(it->column(), i, v);
+          }
+    for (unsigned int i = 0; i < K.m(); ++i)
+      {
+        double row = 0;
+        for (auto it = K.begin(i); it != K.end(i); ++it)
+          if (it->column() != i)
+            row += std::abs(it->value());
+        K.set(i, i, row + 0.5 + u(rng) * 0.25);
+      }
+  }
+
+
+
+  void
+  test_tangent_like(std::mt19937 &rng)
+  {
+    SparsityPattern sparsity;
+    make_pattern(9, 7, 2, sparsity);
+    SparseMatrix<double> K(sparsity);
+    fill_spd(K, rng);
+
+    mpmcd::BandCholesky L;
+    const bool          ok = L.factorize(K);
+    mpmcd_tests::check("symmetric positive definite: factorised", ok);
+    deallog << "n = " << L.n() << ", half bandwidth = " << L.bandwidth()
+            << std::endl;
+    mpmcd_tests::check("half bandwidth = the pattern's (2 (2 7 + 2) + 1)",
+                       L.bandwidth() == sparsity.bandwidth() &&
+                         L.bandwidth() == 2 * (2 * 7 + 2) + 1);
+
+    std::uniform_real_distribution<double> u(-1, 1);
+    Vector<double>                         f(K.m()), x(K.m()), Kx(K.m());
+    for (auto &v : f)
+      v = u(rng);
+    L.vmult(x, f);
+    K.vmult(Kx, x);
+    Kx -= f;
+    const double residual = Kx.linfty_norm() / f.linfty_norm();
+    std::cout << "|K x - f| / |f| = " << residual << std::endl;
+    mpmcd_tests::check("K x = f (1e-12)", residual < 1e-12);
+
+    // Two sparse loads, as two unit contact forces on the nodes.
+    Vector<double> f1(K.m()), f2(K.m()), y1, y2, x2;
+    f1[40]                    = 1;
+    f1[41]                    = -0.5;
+    f2[95]                    = 2;
+    const unsigned int first1 = L.forward_solve(y1, f1);
+    const unsigned int first2 = L.forward_solve(y2, f2);
+    L.vmult(x2, f2);
+    const double exact = f1 * x2, factored = y1 * y2;
+    std::cout << "f1 . K^-1 f2 = " << exact << ", y1 . y2 = " << factored
+              << std::endl;
+    mpmcd_tests::check("f1 . K^{-1} f2 = y1 . y2 (1e-12)",
+                       std::abs(exact - factored) <=
+                         1e-12 * y1.l2_norm() * y2.l2_norm());
+    bool leading_zeros = true;
+    for (unsigned int i = 0; i < 40; ++i)
+      leading_zeros = leading_zeros && y1[i] == 0;
+    mpmcd_tests::check("forward solve starts at the first nonzero (40, 95)",
+                       first1 == 40 && first2 == 95 && leading_zeros);
+  }
+
+
+
+  void
+  test_diagonal()
+  {
+    SparsityPattern sparsity;
+    make_pattern(3, 3, 0, sparsity);
+    SparseMatrix<double> K(sparsity);
+    for (unsigned int i = 0; i < K.m(); ++i)
+      for (auto it = K.begin(i); it != K.end(i); ++it)
+        it->value() = it->column() == i ? 4. * (i + 1) : 0.;
+    mpmcd::BandCholesky L;
+    L.factorize(K);
+    Vector<double> f(K.m()), x;
+    for (unsigned int i = 0; i < f.size(); ++i)
+      f[i] = 3. * i - 1;
+    L.vmult(x, f);
+    bool exact = true;
+    for (unsigned int i = 0; i < f.size(); ++i)
+      {
+        const double expected = f[i] / (4. * (i + 1));
+        exact =
+          exact && std::abs(x[i] - expected) <= 4e-16 * std::abs(expected);
+      }
+    mpmcd_tests::check("diagonal: x = f / d (4e-16), half bandwidth 1",
+                       exact && L.bandwidth() == 1);
+  }
+
+
+
+  void
+  test_refused(std::mt19937 &rng)
+  {
+    SparsityPattern sparsity;
+    make_pattern(5, 4, 1, sparsity);
+    SparseMatrix<double> K(sparsity);
+    fill_spd(K, rng);
+
+    SparseMatrix<double> A(sparsity);
+    A.copy_from(K);
+    A.set(3, 5, A(3, 5) + 1e-3);
+    mpmcd::BandCholesky L;
+    mpmcd_tests::check("not symmetric (1e-3 in one entry): refused",
+                       !L.factorize(A) && L.n() == 0);
+
+    A.copy_from(K);
+    A.set(17, 17, -A(17, 17));
+    mpmcd_tests::check("symmetric, not positive definite: refused",
+                       !L.factorize(A) && L.n() == 0);
+
+    mpmcd_tests::check("the matrix itself: factorised", L.factorize(K));
+  }
+} // namespace
+
+
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  mpmcd_tests::Log                 log;
+  std::mt19937                     rng(2718);
+  test_tangent_like(rng);
+  test_diagonal();
+  test_refused(rng);
+}
