@@ -14,7 +14,7 @@ namespace rolling
   {
     /** s = (x_cm - x_0) / (g t^2 sin(theta)) at the end of the run. */
     double s;
-    /** omega R / v at the end of the run. */
+    /** omega R / v, least squares over t >= 2 ms (the end if shorter). */
     double spin;
     /** Largest rise of the centre normal to the incline, over R. */
     double lift;
@@ -86,9 +86,24 @@ namespace rolling
     result.s =
       (centre(last) - centre(0)) * down / (g * t * t * std::sin(theta));
     Tensor<1, 2> v;
-    v[0]        = s.get("body_0_vx", last);
-    v[1]        = s.get("body_0_vy", last);
-    result.spin = s.get("body_0_omega", last) * R / (v * down);
+    v[0] = s.get("body_0_vx", last);
+    v[1] = s.get("body_0_vy", last);
+    // omega R / v by least squares over t >= 2 ms, sum(omega R v) /
+    // sum(v^2), as doc/step-2 measures it: the value of one row carries the
+    // disk's undamped elastic vibration, a few per cent that round-off
+    // shifts in phase from one build to the next.
+    double spin_num = 0, spin_den = 0;
+    for (unsigned int r = 0; r <= last; ++r)
+      if (s.get("time", r) >= 2e-3)
+        {
+          Tensor<1, 2> vr;
+          vr[0] = s.get("body_0_vx", r);
+          vr[1] = s.get("body_0_vy", r);
+          spin_num += s.get("body_0_omega", r) * R * (vr * down);
+          spin_den += (vr * down) * (vr * down);
+        }
+    result.spin = spin_den > 0 ? spin_num / spin_den :
+                                 s.get("body_0_omega", last) * R / (v * down);
     for (unsigned int r = 0; r <= last; ++r)
       {
         const double off = (centre(r) - centre(0)) * normal / R;
