@@ -310,16 +310,17 @@ def section(ctx, records):
     if slow:
         lines += ["Where 2 ranks spend more than twice the CPU seconds of 1 "
                   "rank on a step (%s), the second rank does not share the "
-                  "work, it adds to it. The code keeps one Trilinos matrix "
-                  "per body, distributed over all ranks, factorised with "
-                  "Amesos_Klu, and builds the contact compliance with one "
-                  "back-solve per contact degree of freedom "
-                  "(source/simulator/solve.cc): with many small bodies every "
-                  "step makes thousands of small collective operations, and "
-                  "an MPI rank waiting in one spins (its CPU time counts). "
-                  "That this, and not the other work on the machine, is the "
-                  "cause is a reading of the code and of these numbers, not "
-                  "a measurement on an idle machine." % ", ".join(slow), ""]
+                  "work, it adds to it. Each body's tangent is factorised "
+                  "and solved on one owner rank (doc/design.md, 'one owner "
+                  "per body's matrix'), but the contact detection, the "
+                  "Gauss-Seidel contact solve and the assembly of the "
+                  "compliance from the owners' blocks are replicated on "
+                  "every rank, the bodies' owners are not balanced by their "
+                  "cost, and a rank waiting for the other in a reduction "
+                  "spins (its CPU time counts). "
+                  "That this is the cause is a reading of the code and of "
+                  "these numbers, not a measurement of each part."
+                  % ", ".join(slow), ""]
 
     # (b)
     lines += ["### (b) Weak scaling", "",
