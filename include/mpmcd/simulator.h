@@ -150,8 +150,24 @@ namespace mpmcd
     std::unique_ptr<TrilinosWrappers::SparseMatrix> amg_matrix;
     /** AMG preconditioner (cg-amg), on the owner rank. */
     std::unique_ptr<TrilinosWrappers::PreconditionAMG> amg;
-    /** Whether the current matrix has been factorised. */
+    /**
+     * Whether a factorisation of a tangent on the current dofs exists (on
+     * the owner rank; the flag is the same on every rank). With 'Solver/
+     * Tangent update = when needed' it may be of an earlier state.
+     */
     bool factorised = false;
+    /** The time step of the factorised tangent's mass term 4/dt^2 M. */
+    double factorised_dt = 0;
+    /**
+     * The nodal mass and the diagonal of the factorised tangent ('Tangent
+     * update = when needed'): the drift of the mass term since
+     * (Simulator::mass_drift()) decides when a kept tangent is renewed.
+     */
+    Vector<double> factorised_mass;
+    /** See factorised_mass. */
+    Vector<double> factorised_diagonal;
+    /** The step (completed steps before it) whose state was factorised. */
+    unsigned int factorised_step = 0;
   };
 
 
@@ -263,6 +279,13 @@ namespace mpmcd
      */
     const Statistics &
     get_statistics() const;
+
+    /**
+     * The tangent factorisations of all bodies since the start of the run
+     * (see 'Solver/Tangent update').
+     */
+    unsigned long int
+    n_tangent_factorisations() const;
 
     /**
      * The particle handler (for tests).
@@ -479,13 +502,15 @@ namespace mpmcd
 
     /**
      * Rebuild every body's compact node numbering from its points, and
-     * choose each body's owner rank (the rank with most of its points).
+     * choose each body's owner rank (the rank with most of its points);
+     * the points' shape values and gradients go into the cache.
      */
     void
     setup_body_dofs();
 
     /**
-     * Shape values and gradients at the points, once per step.
+     * The compact node indices of the points' shape functions in the cache,
+     * once per step after setup_body_dofs().
      */
     void
     compute_point_cache();
@@ -624,10 +649,20 @@ namespace mpmcd
     largest_point_displacement() const;
 
     /**
-     * The tangent of every body, and its factorisation.
+     * The tangent and its factorisation of every body that has none
+     * (BodyField::factorised false) at the current iterate; returns how many
+     * bodies were factorised.
      */
-    void
+    unsigned int
     assemble_and_factorise_tangent();
+
+    /**
+     * How far body @p b's mass term has moved from its kept factorisation:
+     * max_i 4/dt^2 |m_i - m_i,factorised| / K_ii,factorised (infinity
+     * without one).
+     */
+    double
+    mass_drift(const unsigned int b) const;
 
     /**
      * This rank's share of the solution of K x = f for body @p b (f
@@ -896,15 +931,22 @@ namespace mpmcd
     std::vector<BodyField<dim>> fields;
     /**
      * Per body: the rank that owns its tangent (body_owner()), whether its
-     * points lie on more than one rank (then the ranks' shares of the
-     * tangent are summed), and whether this rank holds some of its points.
-     * Set by setup_body_dofs() each step.
+     * points lie on more than one rank or on another rank than the owner
+     * (then the ranks' shares of the tangent are summed on the owner), and
+     * whether this rank holds some of its points. Set by setup_body_dofs()
+     * each step; a kept factorisation keeps its owner.
      */
     std::vector<unsigned int>        owner_rank;
     std::vector<bool>                body_split;
     std::vector<bool>                body_here;
     std::vector<RigidBodyState<dim>> rigid_states;
     std::vector<PointCache<dim>>     cache;
+    /**
+     * The global nodes of each point's shape functions (by local index),
+     * from setup_body_dofs() to compute_point_cache().
+     */
+    std::vector<std::array<NodeIndex, BackgroundGrid<dim>::max_support>>
+      support_nodes;
 
     std::vector<WallState<dim>> wall_states;
     double                      initial_box_height;
@@ -987,6 +1029,14 @@ namespace mpmcd
     std::vector<unsigned int> partition_weights;
     /** Repartitions so far. */
     unsigned int repartitions = 0;
+    /**
+     * Whether the next step renews every tangent ('Solver/Tangent update =
+     * when needed'): set after a checkpoint, so that a restarted run and the
+     * run that goes on factorise the same states.
+     */
+    bool renew_tangents = true;
+    /** Tangent factorisations (of all bodies) since the start of the run. */
+    unsigned long int n_factorisations = 0;
     /** @} */
   };
 } // namespace mpmcd

@@ -106,6 +106,15 @@ namespace mpmcd
 
 
   template <int dim>
+  const std::vector<NodeIndex> &
+  BodyDofs<dim>::global_nodes() const
+  {
+    return nodes;
+  }
+
+
+
+  template <int dim>
   const std::vector<std::uint64_t> &
   BodyDofs<dim>::cells() const
   {

@@ -349,6 +349,33 @@ namespace mpmcd
         "narrow and the tangent positive definite, UMFPACK sparse LU "
         "otherwise), 'umfpack' (always UMFPACK) or 'cg-amg' (conjugate "
         "gradients with Trilinos ML algebraic multigrid).");
+      prm.declare_entry(
+        "Tangent update",
+        "every iteration",
+        Patterns::Selection("every iteration|every step|when needed"),
+        "When each body's tangent is assembled and factorised: 'every "
+        "iteration' (Newton's method, quadratic convergence), 'every step' "
+        "(at the first iteration of a step, kept over its Newton iterations: "
+        "a modified Newton method) or 'when needed' (kept over the steps "
+        "while the body covers the same nodes and the time step does not "
+        "change, and its mass term has not drifted by more than 'Tangent "
+        "drift'; a tangent kept from an earlier step is renewed at the third "
+        "Newton iteration of a step, every tangent at each iteration from "
+        "the fourth on, and every tangent in the step after a checkpoint so "
+        "that a restart repeats the run). With small time steps the tangent is dominated by "
+        "the mass term 4/dt^2 M and barely changes: 'when needed' then saves "
+        "most factorisations and contact compliances at the cost of a "
+        "linear instead of a quadratic convergence of Newton's method. The "
+        "converged step meets the same tolerances in each case.");
+      prm.declare_entry(
+        "Tangent drift",
+        "0.005",
+        Patterns::Double(0),
+        "With 'Tangent update = when needed': a kept tangent is renewed "
+        "when its mass term 4/dt^2 M has changed (the points moved) by more "
+        "than this fraction of its diagonal at some node (the solves with it "
+        "are then those of a tangent off by at most this fraction, which "
+        "Newton's iterations correct).");
       prm.declare_entry("Linear solver tolerance",
                         "1e-12",
                         Patterns::Double(0),
@@ -811,6 +838,8 @@ namespace mpmcd
     max_newton_iterations  = prm.get_integer("Max Newton iterations");
     linear_solver          = prm.get("Linear solver");
     linear_tolerance       = prm.get_double("Linear solver tolerance");
+    tangent_update         = prm.get("Tangent update");
+    tangent_drift          = prm.get_double("Tangent drift");
     prm.leave_subsection();
 
     prm.enter_subsection("Contact");

@@ -122,6 +122,9 @@ namespace mpmcd
   {
     TimerOutput::Scope t(*timer, "7 checkpoint");
     using P = PointProperty<dim>;
+    // A restart factorises every tangent at its first step; so does the
+    // run that goes on ('Solver/Tangent update = when needed').
+    renew_tangents = true;
 
     // The points of this rank in the order the handler holds them: id,
     // location, properties. Concatenated over the ranks, the order of the

@@ -563,7 +563,11 @@ namespace mpmcd
     pcout << "Output written to " << parameters.output_directory << "/"
           << std::endl;
     if (parameters.timer_summary)
-      timer->print_summary();
+      {
+        pcout << "Tangent factorisations: " << n_factorisations << " in "
+              << step << " steps" << std::endl;
+        timer->print_summary();
+      }
   }
 
 
@@ -573,6 +577,15 @@ namespace mpmcd
   Simulator<dim>::get_statistics() const
   {
     return statistics;
+  }
+
+
+
+  template <int dim>
+  unsigned long int
+  Simulator<dim>::n_tangent_factorisations() const
+  {
+    return n_factorisations;
   }
 
 

@@ -82,12 +82,42 @@ namespace mpmcd
                             "'Grid/Cell size'.\nResidual history:\n" +
                             monitor.history())));
           }
+        // Which tangents to renew: at the first iteration those without a
+        // factorisation (all but the kept ones); later every one in Newton's
+        // method; with 'when needed' at the third iteration those kept from
+        // an earlier step, from the fourth all (of a non-constant tangent).
+        const std::string &update = parameters.tangent_update;
+        // A kept tangent whose mass term has drifted by more than
+        // 'Solver/Tangent drift' of its diagonal anywhere is renewed.
+        // (The owners know the diagonal: one exchange of the maxima.)
+        if (k == 1 && update == "when needed")
+          {
+            std::vector<double> drift(nb, 0.);
+            for (unsigned int b = 0; b < nb; ++b)
+              if (fields[b].factorised && !is_rigid(b) &&
+                  fields[b].factorised_step != step &&
+                  owner_rank[b] ==
+                    Utilities::MPI::this_mpi_process(mpi_communicator))
+                drift[b] = mass_drift(b);
+            Utilities::MPI::max(drift, mpi_communicator, drift);
+            for (unsigned int b = 0; b < nb; ++b)
+              if (drift[b] > parameters.tangent_drift)
+                fields[b].factorised = false;
+          }
+        if (k > 1)
+          for (unsigned int b = 0; b < nb; ++b)
+            if (!is_rigid(b) &&
+                ((update == "every iteration" && !tangent_constant) ||
+                 (update == "when needed" && k == 3 &&
+                  fields[b].factorised_step != step) ||
+                 (update == "when needed" && k >= 4 && !tangent_constant)))
+              fields[b].factorised = false;
+        unsigned int n_renewed = 0;
         try
           {
             TimerOutput::Scope t(*timer, "3 assembly and factorisation");
             assemble_residual();
-            if (k == 1 || !tangent_constant)
-              assemble_and_factorise_tangent();
+            n_renewed = assemble_and_factorise_tangent();
           }
         catch (const ExceptionBase &e)
           {
@@ -97,7 +127,7 @@ namespace mpmcd
                                                      "\nResidual history:\n" +
                                                      monitor.history())));
           }
-        if (!contacts.empty() && (k == 1 || !tangent_constant))
+        if (!contacts.empty() && (k == 1 || n_renewed > 0))
           {
             TimerOutput::Scope t(*timer, "4 contact compliance");
             assemble_contact_compliance();
@@ -370,7 +400,7 @@ namespace mpmcd
 
 
   template <int dim>
-  void
+  unsigned int
   Simulator<dim>::assemble_and_factorise_tangent()
   {
     using P                  = PointProperty<dim>;
@@ -384,18 +414,17 @@ namespace mpmcd
     // owner; every rank builds the pattern of a body whose points are on
     // several ranks, so that all take part in the one exchange. The pattern
     // is built once a step and kept over the Newton iterations.
+    unsigned int n_renewed = 0;
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
         BodyField<dim> &field = fields[b];
+        if (field.factorised)
+          continue;
+        ++n_renewed;
         field.band.reset();
         field.direct.reset();
         field.amg.reset();
         field.amg_matrix.reset();
-        if (is_rigid(b))
-          {
-            field.factorised = true;
-            continue;
-          }
         if (!body_split[b] && owner_rank[b] != rank)
           continue;
         if (field.matrix)
@@ -417,7 +446,7 @@ namespace mpmcd
     for (const auto &particle : particle_handler)
       {
         const PointCache<dim> &c = cache[particle.get_local_index()];
-        if (is_rigid(c.body))
+        if (fields[c.body].factorised)
           continue;
         const unsigned int nc    = c.n_nodes;
         BodyField<dim>    &field = fields[c.body];
@@ -483,7 +512,7 @@ namespace mpmcd
       {
         std::vector<double> values;
         for (unsigned int b = 0; b < fields.size(); ++b)
-          if (body_split[b] && !is_rigid(b))
+          if (body_split[b] && !fields[b].factorised)
             for (auto it = fields[b].matrix->begin();
                  it != fields[b].matrix->end();
                  ++it)
@@ -495,7 +524,7 @@ namespace mpmcd
                               ArrayView<double>(values.data(), values.size()));
         std::size_t k = 0;
         for (unsigned int b = 0; b < fields.size(); ++b)
-          if (body_split[b] && !is_rigid(b))
+          if (body_split[b] && !fields[b].factorised)
             {
               BodyField<dim> &field = fields[b];
               if (owner_rank[b] != rank)
@@ -512,13 +541,22 @@ namespace mpmcd
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
         BodyField<dim> &field = fields[b];
-        if (is_rigid(b) || owner_rank[b] != rank)
-          {
-            field.factorised = true;
-            continue;
-          }
+        if (field.factorised)
+          continue;
+        field.factorised      = true;
+        field.factorised_dt   = dt;
+        field.factorised_step = step;
+        if (owner_rank[b] != rank)
+          continue;
         for (unsigned int i = 0; i < field.dofs.n_dofs(); ++i)
           field.matrix->add(i, i, 4 / (dt * dt) * field.mass[i]);
+        if (parameters.tangent_update == "when needed")
+          {
+            field.factorised_mass = field.mass;
+            field.factorised_diagonal.reinit(field.mass.size());
+            for (unsigned int i = 0; i < field.mass.size(); ++i)
+              field.factorised_diagonal[i] = field.matrix->diag_element(i);
+          }
 
         if (field.dofs.n_dofs() == 0)
           ;
@@ -555,8 +593,9 @@ namespace mpmcd
             data.aggregation_threshold = 0.02;
             field.amg->initialize(*field.amg_matrix, data);
           }
-        field.factorised = true;
       }
+    n_factorisations += n_renewed;
+    return n_renewed;
   }
 
 
@@ -596,6 +635,24 @@ namespace mpmcd
         SolverCG<Vector<double>> cg(control);
         cg.solve(*field.matrix, x, f, *field.amg);
       }
+  }
+
+
+
+  template <int dim>
+  double
+  Simulator<dim>::mass_drift(const unsigned int b) const
+  {
+    const BodyField<dim> &field = fields[b];
+    if (field.factorised_mass.size() != field.mass.size())
+      return std::numeric_limits<double>::infinity();
+    double drift = 0;
+    for (unsigned int i = 0; i < field.mass.size(); ++i)
+      drift = std::max(drift,
+                       4 / (dt * dt) *
+                         std::abs(field.mass[i] - field.factorised_mass[i]) /
+                         field.factorised_diagonal[i]);
+    return drift;
   }
 
 

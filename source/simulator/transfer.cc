@@ -44,24 +44,28 @@ namespace mpmcd
     const unsigned int n = parameters.bodies.size();
     fields.resize(n);
 
-    // The nodes this rank's points reach, per body.
-    std::vector<std::vector<NodeIndex>>                          local(n);
-    std::array<NodeIndex, BackgroundGrid<dim>::max_support>      nodes;
-    std::array<double, BackgroundGrid<dim>::max_support>         values;
-    std::array<Tensor<1, dim>, BackgroundGrid<dim>::max_support> gradients;
-    std::vector<unsigned int> n_local_points(n, 0);
+    // The nodes this rank's points reach, per body; the points' shape
+    // functions go into the cache at once (compute_point_cache() numbers
+    // their nodes).
+    std::vector<std::vector<NodeIndex>> local(n);
+    std::vector<unsigned int>           n_local_points(n, 0);
+    cache.resize(particle_handler.get_max_local_particle_index());
+    support_nodes.resize(cache.size());
     for (const auto &particle : particle_handler)
       {
+        const unsigned int i     = particle.get_local_index();
+        PointCache<dim>   &c     = cache[i];
         const auto         props = particle.get_properties();
-        const unsigned int b =
-          static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
-        ++n_local_points[b];
-        const unsigned int k = grid.point_support(particle.get_location(),
-                                                  point_half_width(b),
-                                                  nodes,
-                                                  values,
-                                                  gradients);
-        local[b].insert(local[b].end(), nodes.begin(), nodes.begin() + k);
+        c.body = static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
+        ++n_local_points[c.body];
+        c.n_nodes = grid.point_support(particle.get_location(),
+                                       point_half_width(c.body),
+                                       support_nodes[i],
+                                       c.values,
+                                       c.gradients);
+        local[c.body].insert(local[c.body].end(),
+                             support_nodes[i].begin(),
+                             support_nodes[i].begin() + c.n_nodes);
       }
     for (auto &v : local)
       {
@@ -86,10 +90,23 @@ namespace mpmcd
     else
       all.swap(local);
 
+    // 'Tangent update = when needed': a body that covers the same nodes
+    // with the same time step keeps its factorisation (and its owner).
+    const bool may_keep =
+      parameters.tangent_update == "when needed" && !renew_tangents;
+    renew_tangents = false;
+    std::vector<bool> kept(n, false);
     for (unsigned int b = 0; b < n; ++b)
       {
         BodyField<dim> &field = fields[b];
+        const bool could_keep = may_keep && !is_rigid(b) && field.factorised &&
+                                field.factorised_dt == dt &&
+                                b < owner_rank.size();
+        std::vector<NodeIndex> old_nodes;
+        if (could_keep)
+          old_nodes = field.dofs.global_nodes();
         field.dofs.reinit_from_nodes(all[b], mpi_communicator);
+        kept[b] = could_keep && old_nodes == field.dofs.global_nodes();
         const unsigned int n_dofs = field.dofs.n_dofs();
         field.mass.reinit(n_dofs);
         field.velocity.reinit(n_dofs);
@@ -100,7 +117,9 @@ namespace mpmcd
         field.residual.reinit(n_dofs);
         field.contact_force.reinit(n_dofs);
         field.impulse_velocity.reinit(n_dofs);
-        field.factorised = false;
+        if (kept[b])
+          continue;
+        field.factorised = is_rigid(b);
         field.band.reset();
         field.direct.reset();
         field.amg.reset();
@@ -113,6 +132,7 @@ namespace mpmcd
     // factorises its tangent; a rigid body's compliance share goes round.
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
+    const std::vector<unsigned int> old_owner = owner_rank;
     owner_rank.assign(n, 0);
     body_split.assign(n, false);
     body_here.resize(n);
@@ -131,9 +151,12 @@ namespace mpmcd
                 if (counts[r][b] > counts[owner_rank[b]][b])
                   owner_rank[b] = r;
               }
-            body_split[b] = n_holding > 1;
             if (is_rigid(b))
               owner_rank[b] = b % n_ranks;
+            if (kept[b])
+              owner_rank[b] = old_owner[b];
+            body_split[b] = n_holding > 1 ||
+                            (n_holding == 1 && counts[owner_rank[b]][b] == 0);
           }
       }
   }
@@ -144,21 +167,13 @@ namespace mpmcd
   void
   Simulator<dim>::compute_point_cache()
   {
-    cache.resize(particle_handler.get_max_local_particle_index());
     for (const auto &particle : particle_handler)
       {
-        PointCache<dim> &c     = cache[particle.get_local_index()];
-        const auto       props = particle.get_properties();
-        c.body = static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
-        std::array<NodeIndex, BackgroundGrid<dim>::max_support> nodes;
-        c.n_nodes = grid.point_support(particle.get_location(),
-                                       point_half_width(c.body),
-                                       nodes,
-                                       c.values,
-                                       c.gradients);
+        const unsigned int i = particle.get_local_index();
+        PointCache<dim>   &c = cache[i];
         for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
-            c.nodes[v] = fields[c.body].dofs.node(nodes[v]);
+            c.nodes[v] = fields[c.body].dofs.node(support_nodes[i][v]);
             Assert(c.nodes[v] != numbers::invalid_unsigned_int,
                    ExcInternalError());
           }

@@ -82,6 +82,15 @@ namespace mpmcd
   BandCholesky::vmult(Vector<double> &x, const Vector<double> &f) const
   {
     forward_solve(x, f);
+    backward_solve(x);
+  }
+
+
+
+  void
+  BandCholesky::backward_solve(Vector<double> &x) const
+  {
+    AssertDimension(x.size(), n_rows);
     // Back substitution with L^T: row j of L^T is column j of L.
     const std::size_t ldab = kd + 1;
     double *const     xp   = x.begin();

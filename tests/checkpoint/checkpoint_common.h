@@ -21,12 +21,23 @@ namespace mpmcd_tests
     std::string filename;
     /** Overrides of its parameters. */
     std::vector<std::pair<std::string, std::string>> overrides;
+    /**
+     * Whether the run in one piece writes a checkpoint where the other run
+     * is split: with 'Solver/Tangent update = when needed' a checkpoint
+     * renews the kept tangents, so a run equals its restart from any of its
+     * checkpoints (a run without them differs by the Newton tolerance).
+     */
+    bool checkpoint_in_one_piece = false;
   };
 
   /**
    * The scenes, small so that the runs on two ranks stay short: five soft
    * disks of prm/compaction.prm's material compressed by the top wall
    * (tests/checkpoint/five-disks.txt) with friction (mu = 0.5, fixed step),
+   * the same with the tangents kept over the steps ('Solver/Tangent update
+   * = when needed', 0.2 us steps, 'Tangent drift' 0.05 so that they are
+   * kept; the run in one piece also writes a checkpoint after step 6:
+   * without the renewal of the tangents at a checkpoint this scene fails),
    * the same without friction on adaptive steps, and prm/packing-30.prm's
    * preparation with 8 rigid disks (servo-controlled top wall).
    */
@@ -43,11 +54,19 @@ namespace mpmcd_tests
     friction.emplace_back("Contact/Friction coefficient", "0.5");
     for (const std::string wall : {"left", "right", "bottom", "top"})
       friction.emplace_back("Walls/" + wall + "/Friction coefficient", "0.5");
+    std::vector<std::pair<std::string, std::string>> kept = friction;
+    kept.emplace_back("Solver/Tangent update", "when needed");
+    kept.emplace_back("Time/Time step", "2e-7");
+    kept.emplace_back("Solver/Tangent drift", "0.05");
     std::vector<std::pair<std::string, std::string>> adaptive = five_disks;
     adaptive.emplace_back("Time/Adaptive", "true");
     adaptive.emplace_back("Time/Time step", "2e-6");
     return {{"soft disks, mu = 0.5", prm + "compaction.prm", friction},
             {"soft disks, adaptive steps", prm + "compaction.prm", adaptive},
+            {"soft disks, mu = 0.5, tangents kept over steps",
+             prm + "compaction.prm",
+             kept,
+             true},
             {"rigid disks, servo wall",
              prm + "packing-30.prm",
              {{"Packing/Number of disks", "8"}}}};
@@ -89,7 +108,11 @@ namespace mpmcd_tests
   {
     ParameterHandler     prm;
     mpmcd::Parameters<2> parameters;
-    read_restart_scene(scene, directory, 0, prm, parameters);
+    read_restart_scene(scene,
+                       directory,
+                       scene.checkpoint_in_one_piece ? n_steps / 2 : 0,
+                       prm,
+                       parameters);
     mpmcd::Simulator<2> simulator(parameters, prm, comm);
     simulator.run_steps(n_steps);
     return simulator.get_statistics();

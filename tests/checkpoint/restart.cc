@@ -1,16 +1,17 @@
 // Checkpoint and restart: a run of 12 steps equals, in every column of
 // statistics.csv to a relative 1e-12, a run of 6 steps that writes a
-// checkpoint followed by a restart for the other 6 (three scenes: five soft
-// disks compressed with friction, the same on adaptive steps, eight rigid
-// disks under a servo-controlled wall). On two ranks also across a change of
-// the rank count: checkpoint on 2 and restart on 1, checkpoint on 1 and restart
-// on 2, each against the run in one piece on the rank count it finished on, to
-// a relative 1e-10, not 1e-12: the runs on 1 and 2 ranks differ by round-off,
-// which the first part carries into the second (4.0e-12 measured in a
-// spin).
-// A restart that changes a parameter it must not change, a damaged
-// checkpoint and a missing one are refused with a message, and the output
-// directory is left as it was.
+// checkpoint followed by a restart for the other 6 (four scenes: five soft
+// disks compressed with friction, the same with the tangents kept over the
+// steps, the same on adaptive steps, eight rigid disks under a
+// servo-controlled wall; with the tangents kept the run in one piece writes
+// a checkpoint after step 6 too, since a checkpoint renews them). On two ranks
+// also across a change of the rank count: checkpoint on 2 and restart on 1,
+// checkpoint on 1 and restart on 2, each against the run in one piece on the
+// rank count it finished on, to a relative 1e-10, not 1e-12: the runs on 1 and
+// 2 ranks differ by round-off, which the first part carries into the second
+// (4.0e-12 measured in a spin). A restart that changes a parameter it must not
+// change, a damaged checkpoint and a missing one are refused with a message,
+// and the output directory is left as it was.
 
 #include <filesystem>
 #include <sstream>

@@ -4,9 +4,11 @@
 
  (i)   seconds per time step per degree of freedom, against the target
        2.5e-6 s and the paper's 2.5e-5 s, with the split between the phases
-       of a step from the TimerOutput table;
+       of a step from the TimerOutput table, for each 'Solver/Tangent
+       update' in MODES (Newton's method, and the tangent kept while it
+       holds);
  (ii)  cost per step against the number of material points at 1x, 4x and
-       16x: the same scene with the cell size halved each time (2x2 points
+       16x, for each mode: the same scene with the cell size halved each time (2x2 points
        per cell, so the points and the nodes both grow 4x), the slope of
        log(cost) against log(points) fitted by least squares, target <= 1.15;
  (iii) the background grid's extent doubled in each direction around the
@@ -49,6 +51,8 @@ PAPER_PER_DOF = 2.5e-5
 PAPER_NEWTON = 7
 TARGET_SLOPE = 1.15
 TARGET_EXTENT = 0.10
+# 'Solver/Tangent update' of (i) and (ii); (iii) runs the first
+MODES = ["every iteration", "when needed"]
 
 STEPS_I = 40           # (i): a run of 40 steps
 REPEAT = 5             # repetitions of (i) and (iii)
@@ -69,7 +73,7 @@ CSV_COLUMNS = ["group", "cell_size", "extent", "repeat", "dt", "status",
                "t_contact_detection", "t_assembly_and_factorisation",
                "t_linear_solve", "t_contact_compliance", "t_contact_solve",
                "t_transfer_to_points", "t_output", "timer_total_s", "load",
-               "exe_time", "settings"]
+               "exe_time", "mode", "settings"]
 
 
 def grid_corners(h, extent):
@@ -84,9 +88,11 @@ def grid_corners(h, extent):
     return lo, hi
 
 
-def make_run(group, h, extent, steps, repeat, count_points=False):
+def make_run(group, h, extent, steps, repeat, count_points=False,
+             mode=MODES[0]):
     lo, hi = grid_corners(h, extent)
-    sets = [("Grid/Cell size", "%.6g" % h),
+    sets = [("Solver/Tangent update", mode),
+            ("Grid/Cell size", "%.6g" % h),
             ("Grid/Lower corner", "%.6g, %.6g" % tuple(lo)),
             ("Grid/Upper corner", "%.6g, %.6g" % tuple(hi))] + PAPER + \
         [("Time/End time", "%.6g" % (steps * 1e-7 * (1 + 1e-6)))]
@@ -94,9 +100,12 @@ def make_run(group, h, extent, steps, repeat, count_points=False):
         # field output at the start (and the end) only, to count the points
         sets.append(("Output/Interval", "1000000000"))
     params = {"cell_size": h, "extent": extent, "repeat": repeat, "dt": 1e-7,
+              "mode": mode,
               "grid_cells": int(round((hi[0] - lo[0]) / h)) *
               int(math.ceil((hi[1] - lo[1]) / h - 1e-9))}
-    return bl.Run("%s_h%g_x%d_r%d" % (group.split()[0], h, extent, repeat),
+    return bl.Run("%s_h%g_x%d_r%d%s" % (group.split()[0], h, extent, repeat,
+                                        "" if mode == MODES[0] else
+                                        "_" + mode.split()[0]),
                   SCENE, sets, params, group)
 
 
@@ -152,22 +161,25 @@ def main(ctx):
     if ctx.quick:
         cfg.update(QUICK)
     runner = ctx.runner(NAME)
-    runner.expected = (cfg["REPEAT"] * (1 + len(cfg["EXTENTS"]))
-                       + cfg["REPEAT_II"] * len(cfg["SCALING"]))
+    runner.expected = (cfg["REPEAT"] * (len(MODES) + len(cfg["EXTENTS"]))
+                       + cfg["REPEAT_II"] * len(cfg["SCALING"]) * len(MODES))
     records = []
-    # (i) the paper's settings at the scene's resolution
+    # (i) the paper's settings at the scene's resolution, the modes
+    # interleaved
     paper_runs = []
     for k in range(cfg["REPEAT"]):
-        paper_runs.append(finish(runner.run(make_run(
-            "paper settings", H0, 1, cfg["STEPS_I"], k))))
+        for mode in MODES:
+            paper_runs.append(finish(runner.run(make_run(
+                "paper settings", H0, 1, cfg["STEPS_I"], k, mode=mode))))
     records += paper_runs
     # (ii) points: 1x, 4x, 16x
     scaling_runs = []
     for k in range(cfg["REPEAT_II"]):
-        for h in cfg["SCALING"]:
-            scaling_runs.append(finish(runner.run(make_run(
-                "points scaling", h, 1, cfg["STEPS_II"], k,
-                count_points=True))))
+        for mode in MODES:
+            for h in cfg["SCALING"]:
+                scaling_runs.append(finish(runner.run(make_run(
+                    "points scaling", h, 1, cfg["STEPS_II"], k,
+                    count_points=True, mode=mode))))
     records += scaling_runs
     # (iii) grid extent; the repetitions interleaved, so that a slow spell
     # of the machine does not favour one extent
@@ -185,6 +197,18 @@ def main(ctx):
 
 
 def evaluate(paper_runs, scaling_runs, extent_runs, cfg):
+    """The figures of the first mode in res, those of every mode in
+    res["modes"][mode]."""
+    res = {"modes": {}}
+    for mode in MODES:
+        res["modes"][mode] = evaluate_mode(
+            [r for r in paper_runs if r["mode"] == mode],
+            [r for r in scaling_runs if r["mode"] == mode], extent_runs, cfg)
+    res.update(res["modes"][MODES[0]])
+    return res
+
+
+def evaluate_mode(paper_runs, scaling_runs, extent_runs, cfg):
     res = {"paper": median_run(paper_runs), "scaling": [], "slope": None,
            "slope_iteration": None, "extent": {}, "extent_ratio": None}
     # the median repetition of each cell size
@@ -230,22 +254,34 @@ def make_figures(ctx, res):
     files = {"scaling": ctx.figure("cost_scaling.png"),
              "phases": ctx.figure("cost_phases.png")}
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    pts = res["scaling"]
-    if pts:
+    title = []
+    for k, mode in enumerate(MODES):
+        m = res["modes"][mode]
+        pts = m["scaling"]
+        if not pts:
+            continue
         x = np.array([r["points"] for r in pts], dtype=float)
         y = np.array([r["per_step_s"] for r in pts])
-        ax.loglog(x, y, "o-", color="C0", label="measured, per step")
+        ax.loglog(x, y, "o-", color="C%d" % (2 * k),
+                  label="%s, per step" % mode)
         ax.loglog(x, [r["per_step_s"] / r["newton_mean"] for r in pts], "s--",
-                  color="C2", label="measured, per Newton iteration")
-        ax.loglog(x, y[0] * (x / x[0]), "k:", label="slope 1")
-        ax.loglog(x, y[0] * (x / x[0]) ** TARGET_SLOPE, "k--", linewidth=0.8,
-                  label="slope %.2f (target)" % TARGET_SLOPE)
-        if res["slope"] is not None:
-            ax.set_title("Cost per step against material points: slope %.2f"
-                         % res["slope"])
-        for r in pts:
-            ax.annotate("h = %g" % r["cell_size"], (r["points"], r["per_step_s"]),
-                        textcoords="offset points", xytext=(5, -10), fontsize=7)
+                  color="C%d" % (2 * k + 1),
+                  label="%s, per Newton iteration" % mode)
+        if k == 0:
+            ax.loglog(x, y[0] * (x / x[0]), "k:", label="slope 1")
+            ax.loglog(x, y[0] * (x / x[0]) ** TARGET_SLOPE, "k--",
+                      linewidth=0.8,
+                      label="slope %.2f (target)" % TARGET_SLOPE)
+            for r in pts:
+                ax.annotate("h = %g" % r["cell_size"],
+                            (r["points"], r["per_step_s"]),
+                            textcoords="offset points", xytext=(5, -10),
+                            fontsize=7)
+        if m["slope"] is not None:
+            title.append("%.2f (%s)" % (m["slope"], mode))
+    if title:
+        ax.set_title("Cost per step against points: slope " + ", ".join(title),
+                     fontsize=9)
     ax.set_xlabel("material points")
     ax.set_ylabel("time per step [s] (timer sections 1-5)")
     ax.grid(True, which="both", alpha=0.3)
@@ -255,11 +291,11 @@ def make_figures(ctx, res):
     plt.close(fig)
 
     # the phases of a step, for the paper-settings run and each scaling run
-    runs = ([("paper settings\nh = %g, %d steps" % (res["paper"]["cell_size"],
-                                                    res["paper"]["steps"]),
-              res["paper"])] if res["paper"] else []) + \
-        [("h = %g" % r["cell_size"], r) for r in res["scaling"]]
-    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    runs = [("paper settings\n%s" % mode, res["modes"][mode]["paper"])
+            for mode in MODES if res["modes"][mode]["paper"]] + \
+        [("h = %g\n%s" % (r["cell_size"], mode), r) for mode in MODES
+         for r in res["modes"][mode]["scaling"]]
+    fig, ax = plt.subplots(figsize=(9, 4.8))
     bottom = np.zeros(len(runs))
     for k, s in enumerate(bl.TIMER_SECTIONS[:-1]):
         frac = np.array([r[bl.timer_key(s)] / r["step_compute_s"]
@@ -269,7 +305,7 @@ def make_figures(ctx, res):
                color="C%d" % k, label=s)
         bottom += frac
     ax.set_xticks(range(len(runs)))
-    ax.set_xticklabels([n for n, _ in runs], fontsize=8)
+    ax.set_xticklabels([n for n, _ in runs], fontsize=6)
     ax.set_ylabel("share of the step's compute time [%]")
     ax.set_title("Where a step's time goes")
     ax.legend(fontsize=7, loc="lower right")
@@ -314,29 +350,39 @@ def report(ctx, records, res, cfg, figures):
             cfg["STEPS_III"], H0,
             ", ".join("%d" % x for x in cfg["EXTENTS"]), cfg["REPEAT"]), ""]
 
-    # the targets
+    # the targets, for each mode
     rows = []
-    p = res["paper"]
-    if p:
-        rows.append(["(i) seconds per step per dof, one core",
-                     "%.3g s (%s s a step, %s dofs, %s Newton iterations a "
-                     "step)" % (p["per_step_per_dof"], fmt(p["per_step_s"]),
-                                fmt(p["dofs_mean"], 4), fmt(p["newton_mean"])),
-                     "<= %g s (the paper: %g s)" % (TARGET_PER_DOF,
-                                                    PAPER_PER_DOF),
-                     met(p["per_step_per_dof"] <= TARGET_PER_DOF)])
-    else:
-        rows.append(["(i) seconds per step per dof", "no run succeeded",
-                     "<= %g s" % TARGET_PER_DOF, "not measured"])
-    if res["slope"] is not None:
-        rows.append(["(ii) slope of log(cost per step) against log(points), "
-                     "%s" % " -> ".join("%d" % r["points"] for r in
-                                        res["scaling"]),
-                     "%.3f" % res["slope"], "<= %.2f" % TARGET_SLOPE,
-                     met(res["slope"] <= TARGET_SLOPE)])
-    else:
-        rows.append(["(ii) slope against points", "fewer than two runs",
-                     "<= %.2f" % TARGET_SLOPE, "not measured"])
+    for mode in MODES:
+        m = res["modes"][mode]
+        p = m["paper"]
+        label = " (`Tangent update` = %s)" % mode
+        if p:
+            rows.append(["(i) seconds per step per dof, one core" + label,
+                         "%.3g s (%s s a step, %s dofs, %s Newton iterations "
+                         "a step)" % (p["per_step_per_dof"],
+                                      fmt(p["per_step_s"]),
+                                      fmt(p["dofs_mean"], 4),
+                                      fmt(p["newton_mean"])),
+                         "<= %g s (the paper: %g s)" % (TARGET_PER_DOF,
+                                                        PAPER_PER_DOF),
+                         met(p["per_step_per_dof"] <= TARGET_PER_DOF)])
+        else:
+            rows.append(["(i) seconds per step per dof" + label,
+                         "no run succeeded", "<= %g s" % TARGET_PER_DOF,
+                         "not measured"])
+    for mode in MODES:
+        m = res["modes"][mode]
+        label = " (`Tangent update` = %s)" % mode
+        if m["slope"] is not None:
+            rows.append(["(ii) slope of log(cost per step) against "
+                         "log(points), %s" % " -> ".join(
+                             "%d" % r["points"] for r in m["scaling"]) + label,
+                         "%.3f" % m["slope"], "<= %.2f" % TARGET_SLOPE,
+                         met(m["slope"] <= TARGET_SLOPE)])
+        else:
+            rows.append(["(ii) slope against points" + label,
+                         "fewer than two runs", "<= %.2f" % TARGET_SLOPE,
+                         "not measured"])
     if res["extent_ratio"] is not None:
         rows.append(["(iii) cost per step, grid extent 2x / 1x",
                      "%.3f (%s)" % (res["extent_ratio"],
@@ -348,12 +394,24 @@ def report(ctx, records, res, cfg, figures):
                      "not measured"])
     lines += ["### The targets", "", bl.markdown_table(
         ["target", "measured", "target value", ""], rows), ""]
+    lines += ["`Solver/Tangent update = every iteration` is Newton's method "
+              "(the default); `when needed` keeps each body's factorised "
+              "tangent over the steps while the body covers the same nodes, "
+              "the time step is the same and its mass term has drifted by "
+              "less than `Solver/Tangent drift` (renewed for the whole step "
+              "from its third Newton iteration). Both stop on the same "
+              "criteria C1 < eps1, C2 < eps2; their statistics differ by "
+              "the Newton tolerance, not by round-off.", ""]
 
     # (i) in detail
-    if p:
+    lines += ["### (i) Cost per step per degree of freedom", ""]
+    for mode in MODES:
+        p = res["modes"][mode]["paper"]
+        if not p:
+            continue
         per_iter = p["per_iteration_per_dof"]
-        lines += ["### (i) Cost per step per degree of freedom", "",
-                  "The median of the %d runs: %d steps, %s s in the steps "
+        lines += ["**`Tangent update` = %s.** The median of the %d runs: %d "
+                  "steps, %s s in the steps "
                   "by the timer (%s wall time for the run, setup included; "
                   "load %s at its start, CPU share %s), %s dofs "
                   "on average, %s Newton iterations and %s Gauss-Seidel "
@@ -361,7 +419,8 @@ def report(ctx, records, res, cfg, figures):
                   "target %g s and %.2g times the paper's %g s. Per Newton "
                   "iteration: %.3g s per dof (the paper: %g s over about %d "
                   "iterations, %.2g s per iteration)." % (
-                      cfg["REPEAT"], p["steps"], fmt(p["step_compute_s"]),
+                      mode, cfg["REPEAT"], p["steps"],
+                      fmt(p["step_compute_s"]),
                       seconds(p["wall_s"]), fmt(p["load"], 2),
                       pct(p["cpu_s"] / p["wall_s"]), fmt(p["dofs_mean"], 4),
                       fmt(p["newton_mean"]), fmt(p["sweeps_mean"]),
@@ -370,7 +429,8 @@ def report(ctx, records, res, cfg, figures):
                       p["per_step_per_dof"] / PAPER_PER_DOF, PAPER_PER_DOF,
                       per_iter, PAPER_PER_DOF, PAPER_NEWTON,
                       PAPER_PER_DOF / PAPER_NEWTON), ""]
-        others = [r for r in records if r["group"] == "paper settings"]
+        others = [r for r in records if r["group"] == "paper settings"
+                  and r["mode"] == mode]
         if len(others) > 1:
             lines += ["Repetitions: %s s per step (load %s at their "
                       "starts, CPU shares %s)."
@@ -379,24 +439,26 @@ def report(ctx, records, res, cfg, figures):
                          ", ".join(pct(r["cpu_s"] / r["wall_s"])
                                    for r in others)), ""]
         rows = []
-        for s in bl.TIMER_SECTIONS:
-            t = p[bl.timer_key(s)]
-            rows.append([s, fmt(t), fmt(t / p["steps"]),
-                         pct(t / p["step_compute_s"], 3) if s != "6 output"
+        for sec in bl.TIMER_SECTIONS:
+            t = p[bl.timer_key(sec)]
+            rows.append([sec, fmt(t), fmt(t / p["steps"]),
+                         pct(t / p["step_compute_s"], 3) if sec != "6 output"
                          else "(not counted)"])
         other = p["timer_total_s"] - sum(
-            p[bl.timer_key(s)] for s in bl.TIMER_SECTIONS
-            if math.isfinite(p[bl.timer_key(s)]))
+            p[bl.timer_key(sec)] for sec in bl.TIMER_SECTIONS
+            if math.isfinite(p[bl.timer_key(sec)]))
         rows.append(["setup and untimed", fmt(other), "-", "(not counted)"])
         lines += [bl.markdown_table(["phase (timer section)", "seconds",
                                      "per step", "share of a step"], rows),
-                  "", "![Phases](%s)" % ctx.figure_link(figures["phases"]), ""]
+                  ""]
+    lines += ["![Phases](%s)" % ctx.figure_link(figures["phases"]), ""]
 
     # (ii)
     lines += ["### (ii) Cost against the number of material points", ""]
     rows = []
-    for r in res["scaling"]:
-        rows.append([fmt(r["cell_size"]), "R/%.3g" % (R_MEAN / r["cell_size"]),
+    for r in [r for mode in MODES for r in res["modes"][mode]["scaling"]]:
+        rows.append([r["mode"], fmt(r["cell_size"]),
+                     "R/%.3g" % (R_MEAN / r["cell_size"]),
                      "%d" % r["points"], fmt(r["dofs_mean"], 5),
                      fmt(r["newton_mean"]), fmt(r["sweeps_mean"]),
                      fmt(r["per_step_s"]),
@@ -407,33 +469,39 @@ def report(ctx, records, res, cfg, figures):
                      seconds(r["wall_s"]), fmt(r["load"], 2),
                      pct(r["cpu_s"] / r["wall_s"])])
     lines += [bl.markdown_table(
-        ["h [m]", "h", "points", "dofs", "Newton/step", "sweeps/step",
+        ["tangent update", "h [m]", "h", "points", "dofs", "Newton/step",
+         "sweeps/step",
          "s/step", "s/step/point", "s/step/dof",
          "assembly+factorisation", "contact compliance", "wall", "load",
          "CPU share"],
         rows), ""]
     reps = [r for r in records if r["group"] == "points scaling"]
-    if len(reps) > len(res["scaling"]):
+    if len(reps) > len(MODES) * len(res["scaling"]):
         lines += ["All repetitions, s per step: %s." % "; ".join(
-            "h = %g: %s" % (h, ", ".join(fmt(r["per_step_s"]) for r in reps
-                                         if r["cell_size"] == h))
-            for h in cfg["SCALING"]), ""]
+            "%s, h = %g: %s" % (mode, h, ", ".join(
+                fmt(r["per_step_s"]) for r in reps
+                if r["cell_size"] == h and r["mode"] == mode))
+            for mode in MODES for h in cfg["SCALING"]), ""]
     for r in records:
         if r["group"] == "points scaling" and r["status"] != "ok":
             lines.append("- h = %g failed: \"%s\"." % (r["cell_size"],
                                                       r["message"][:160]))
-    if res["slope"] is not None:
-        lines += ["Least-squares slope of log(s/step) against log(points): "
+    for mode in MODES:
+        m = res["modes"][mode]
+        if m["slope"] is None:
+            continue
+        lines += ["`%s`: least-squares slope of log(s/step) against "
+                  "log(points): "
                   "**%.3f** (target <= %.2f: %s); per Newton iteration "
                   "%.3f; against the dofs %.3f. Between the two finest runs "
                   "alone: %.3f." % (
-                      res["slope"], TARGET_SLOPE,
-                      "met" if res["slope"] <= TARGET_SLOPE else "not met",
-                      res["slope_iteration"], res["slope_dofs"],
-                      math.log(res["scaling"][-1]["per_step_s"] /
-                               res["scaling"][-2]["per_step_s"]) /
-                      math.log(res["scaling"][-1]["points"] /
-                               res["scaling"][-2]["points"])), ""]
+                      mode, m["slope"], TARGET_SLOPE,
+                      "met" if m["slope"] <= TARGET_SLOPE else "not met",
+                      m["slope_iteration"], m["slope_dofs"],
+                      math.log(m["scaling"][-1]["per_step_s"] /
+                               m["scaling"][-2]["per_step_s"]) /
+                      math.log(m["scaling"][-1]["points"] /
+                               m["scaling"][-2]["points"])), ""]
     lines += ["![Scaling](%s)" % ctx.figure_link(figures["scaling"]), ""]
 
     # (iii)

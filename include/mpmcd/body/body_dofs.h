@@ -75,6 +75,12 @@ namespace mpmcd
     global_node(const unsigned int k) const;
 
     /**
+     * The body's global nodes, sorted: compact node k is the k-th.
+     */
+    const std::vector<NodeIndex> &
+    global_nodes() const;
+
+    /**
      * The occupied cells (lexicographic grid indices, sorted).
      */
     const std::vector<std::uint64_t> &

@@ -156,10 +156,14 @@ namespace mpmcd
     double energy_tolerance;
     /** Newton iterations before a step fails. */
     unsigned int max_newton_iterations;
-    /** "direct" (Amesos KLU) or "cg-amg". */
+    /** "direct" (band Cholesky or UMFPACK), "umfpack" or "cg-amg". */
     std::string linear_solver;
     /** Relative tolerance of the iterative linear solver. */
     double linear_tolerance;
+    /** "every iteration", "every step" or "when needed". */
+    std::string tangent_update;
+    /** Relative change of a kept tangent's mass term that renews it. */
+    double tangent_drift;
 
     /** Max-norm tolerance of the contact Gauss-Seidel. */
     double contact_tolerance;

@@ -50,6 +50,13 @@ namespace mpmcd
     forward_solve(Vector<double> &y, const Vector<double> &f) const;
 
     /**
+     * x = L^{-T} y in place, the backward half of a solve: after
+     * forward_solve(x, f), backward_solve(x) leaves x = K^{-1} f.
+     */
+    void
+    backward_solve(Vector<double> &x) const;
+
+    /**
      * Size of the matrix.
      */
     unsigned int
