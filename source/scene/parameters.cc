@@ -411,6 +411,19 @@ namespace mpmcd
         "close more than the gap to v_n^n = -2 max(g,0)/dt (lumped-mass "
         "impulses with Signorini and Coulomb), so that it ends touching, "
         "at rest, instead of bouncing.");
+      prm.declare_entry(
+        "Overlap recovery speed",
+        "0",
+        Patterns::Double(0),
+        "With the 'displacement', 'inelastic' and 'full' gap rules: the "
+        "largest speed [m/s] at which a contact pushes an overlap of the "
+        "outlines (a negative gap) apart; 0: no limit, the whole overlap is "
+        "closed within the step. Closing an overlap g within one step moves "
+        "the nodes apart at a speed of order |g|/dt and feeds kinetic energy "
+        "of order m (g/dt)^2 into the bodies at every step: the smaller the "
+        "time step, the more (see doc/design.md, 'Energy from overlaps'). "
+        "A limit V closes at most V dt of an overlap per step, so that the "
+        "energy fed in no longer grows as the step shrinks.");
       prm.declare_entry("Activation distance",
                         "1",
                         Patterns::Double(0),
@@ -843,15 +856,16 @@ namespace mpmcd
     prm.leave_subsection();
 
     prm.enter_subsection("Contact");
-    contact_tolerance    = prm.get_double("Tolerance");
-    max_contact_sweeps   = prm.get_integer("Max sweeps");
-    gap_rule             = prm.get("Gap rule");
-    activation_distance  = prm.get_double("Activation distance");
-    body_friction        = prm.get_double("Friction coefficient");
-    wall_contacts        = prm.get("Wall contacts");
-    outline_spacing      = prm.get_double("Outline spacing");
-    outline_motion       = prm.get("Outline motion");
-    wall_points_per_cell = prm.get_integer("Wall points per cell");
+    contact_tolerance      = prm.get_double("Tolerance");
+    max_contact_sweeps     = prm.get_integer("Max sweeps");
+    gap_rule               = prm.get("Gap rule");
+    overlap_recovery_speed = prm.get_double("Overlap recovery speed");
+    activation_distance    = prm.get_double("Activation distance");
+    body_friction          = prm.get_double("Friction coefficient");
+    wall_contacts          = prm.get("Wall contacts");
+    outline_spacing        = prm.get_double("Outline spacing");
+    outline_motion         = prm.get("Outline motion");
+    wall_points_per_cell   = prm.get_integer("Wall points per cell");
     prm.leave_subsection();
     require(outline_spacing > 0,
             "Parameter 'Contact/Outline spacing' must be positive.");

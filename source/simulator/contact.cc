@@ -41,8 +41,12 @@ namespace mpmcd
     contact_problem.friction.resize(n);
     for (unsigned int c = 0; c < n; ++c)
       {
-        const double g = contacts[c].gap;
-        double       bound;
+        // An overlap (g < 0) is pushed apart by at most V dt in the step
+        // with 'Overlap recovery speed' V > 0.
+        const double V = parameters.overlap_recovery_speed;
+        const double g =
+          V > 0 ? std::max(contacts[c].gap, -V * dt) : contacts[c].gap;
+        double bound;
         if (parameters.gap_rule == "clipped")
           bound = -std::max(g, 0.) / dt;
         else if (parameters.gap_rule == "full")

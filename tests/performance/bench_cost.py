@@ -398,8 +398,9 @@ def report(ctx, records, res, cfg, figures):
               "(the default); `when needed` keeps each body's factorised "
               "tangent over the steps while the body covers the same nodes, "
               "the time step is the same and its mass term has drifted by "
-              "less than `Solver/Tangent drift` (renewed for the whole step "
-              "from its third Newton iteration). Both stop on the same "
+              "less than `Solver/Tangent drift` (a kept tangent is renewed at a "
+              "step's third Newton iteration, every tangent at each one from "
+              "the fourth). Both stop on the same "
               "criteria C1 < eps1, C2 < eps2; their statistics differ by "
               "the Newton tolerance, not by round-off.", ""]
 

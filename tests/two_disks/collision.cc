@@ -6,6 +6,11 @@
 //    oblique (impact parameter R/2) with friction 0.5: the total momentum
 //    is conserved to 1e-10 of its initial magnitude at every step; the
 //    disks part again;
+//  * the head-on case with unequal speeds with disk 1 rigid ('Bodies/Body
+//    1/Rigid': three degrees of freedom, in the same contact solve as the
+//    soft disk): the same checks (the oblique case with friction against a
+//    rigid disk gains 3.1% of energy while they touch and is not asserted:
+//    see doc/design.md, known limitations);
 //  * in every case no material point of one disk ever lies inside the other
 //    disk's outline polygon (crossing-number test against the moved
 //    outline, every step), and the kinetic plus strain energy never exceeds
@@ -43,7 +48,8 @@ namespace
       const std::string &v1,
       const std::string &center1,
       const std::string &mu,
-      const std::string &name)
+      const std::string &name,
+      const std::string &rigid)
   {
     ParameterHandler     prm;
     mpmcd::Parameters<2> parameters;
@@ -52,6 +58,7 @@ namespace
                                {"Bodies/Body 1/Velocity", v1},
                                {"Bodies/Body 1/Center", center1},
                                {"Contact/Friction coefficient", mu},
+                               {"Bodies/Body 1/Rigid", rigid},
                                {"Output/Directory", "run_" + name},
                                {"Output/Interval", "0"},
                                {"Output/Progress", "false"},
@@ -129,6 +136,7 @@ main(int argc, char *argv[])
   {
     const char *title, *v1, *center1, *mu, *name;
     bool        symmetric;
+    const char *rigid = "false";
   };
   for (const Case &c : {Case{"head-on, symmetric, frictionless",
                              "-1, 0",
@@ -147,9 +155,17 @@ main(int argc, char *argv[])
                              "1.8e-3, 8.5e-4",
                              "0.5",
                              "oblique",
-                             false}})
+                             false},
+                        Case{"soft against rigid, head-on, +1 and -0.5 m/s, "
+                             "frictionless",
+                             "-0.5, 0",
+                             "1.8e-3, 6e-4",
+                             "0",
+                             "rigid_unequal",
+                             false,
+                             "true"}})
     {
-      const Run r = run("1, 0", c.v1, c.center1, c.mu, c.name);
+      const Run r = run("1, 0", c.v1, c.center1, c.mu, c.name, c.rigid);
       deallog << c.title << ':' << std::endl;
       if (c.symmetric)
         mpmcd_tests::check("  stays mirror-symmetric (1e-9)",

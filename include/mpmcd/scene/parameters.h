@@ -169,8 +169,10 @@ namespace mpmcd
     double contact_tolerance;
     /** Gauss-Seidel sweeps before the contact solve gives up. */
     unsigned int max_contact_sweeps;
-    /** "clipped", "full" or "displacement". */
+    /** "clipped", "full", "displacement" or "inelastic". */
     std::string gap_rule;
+    /** Largest push-out speed of an overlap (0: no limit). */
+    double overlap_recovery_speed;
     /** Gaps below this many cell sizes make a candidate contact. */
     double activation_distance;
     /** Wall contact points per cell along a wall ("grid lines"). */

@@ -1,0 +1,262 @@
+"""Benchmark 'adaptive': the 30-disk compaction (prm/compaction.prm,
+frictionless) to phi = 0.95, at the paper's fixed step against adaptive
+steps, the performance target of its issue: at least 20 times less wall
+time than at the paper's fixed step, with phi(sigma) within 1% of the
+fixed-step run. Every run limits the push-out of outline overlaps to
+0.5 m/s ('Contact/Overlap recovery speed', see CONTACT).
+
+Runs, one at a time, serial, all with the paper's Newton tolerances
+(eps1 = 1e-1, eps2 = 1e-3) and the scene's contact tolerance, to END_TIME
+(phi = 0.95 is reached before it; each run's last phi is listed):
+  - "fixed": 'Time/Time step' = 1e-7 s, the paper's, for each tangent
+    update in FIXED_MODES;
+  - "adaptive": 'Time/Adaptive' = true from 1e-7 s, growing by the scene's
+    factor after quick Newton convergence, for each 'Maximum time step' in
+    MAX_STEPS (and the default 'Tangent update').
+
+The error of phi(sigma): sigma is the stress on the top wall (column
+top_stress), which jumps with the impacts and is not monotonic in time. A
+run's phi(sigma) is read as its first passage: phi at the first row where
+top_stress reaches sigma (linear interpolation between rows). It is compared
+with the fixed-step run's (Newton's method) at SIGMA_LEVELS log-spaced
+stresses between those that the fixed run first reaches at phi = PHI_LO and
+at phi = 0.95:
+    error = max over the levels of |phi_run(sigma) / phi_fixed(sigma) - 1|.
+"""
+
+import math
+
+import numpy as np
+
+import benchlib as bl
+from benchlib import fmt, pct, seconds
+
+NAME = "adaptive"
+SCENE = "prm/compaction.prm"
+PAPER = [("Solver/Displacement tolerance", "1e-1"),
+         ("Solver/Energy tolerance", "1e-3")]
+# every run: overlaps of the outlines pushed apart at most at 0.5 m/s (a
+# tenth of the wall's speed); without the limit the fixed 0.1 us runs gain
+# energy at every step and fail at t = 0.28 ms, before phi = 0.95
+CONTACT = [("Contact/Overlap recovery speed", "0.5")]
+END_TIME = 3.6e-4           # phi ~ 0.955 frictionless
+PHI_TARGET = 0.95
+PHI_LO = 0.85
+SIGMA_LEVELS = 25
+FIXED_MODES = ["every iteration", "when needed"]
+MAX_STEPS = [2e-6, 5e-6]
+TARGET_SPEEDUP = 20
+TARGET_ERROR = 0.01
+QUICK = {"END_TIME": 3e-5, "FIXED_MODES": ["when needed"],
+         "MAX_STEPS": [2e-6]}
+
+CSV_COLUMNS = ["group", "mode", "max_dt", "status", "message", "wall_s",
+               "cpu_s", "steps", "newton_mean", "newton_max", "sweeps_mean",
+               "dofs_mean", "phi_end", "eps_end", "t_phi", "wall_to_phi",
+               "energy_excess_end", "energy_excess_max",
+               "error", "speedup", "step_compute_s", "load", "exe_time",
+               "settings"]
+
+
+def make_run(group, end_time, mode="every iteration", max_dt=None):
+    sets = PAPER + CONTACT + [("Time/End time", "%.6g" % end_time),
+                    ("Solver/Tangent update", mode),
+                    ("Output/Interval", "0")]
+    if group == "fixed":
+        sets += [("Time/Time step", "1e-7"), ("Time/Adaptive", "false")]
+        name = "fixed_%s" % mode.split()[0]
+    else:
+        sets += [("Time/Time step", "1e-7"), ("Time/Adaptive", "true"),
+                 ("Time/Maximum time step", "%.6g" % max_dt)]
+        name = "adaptive_max%g" % max_dt
+    params = {"mode": mode, "max_dt": max_dt if max_dt else float("nan")}
+    return bl.Run(name, SCENE, sets, params, group)
+
+
+def first_passage(stats, sigma):
+    """phi where top_stress first reaches each of @p sigma (NaN where it
+    never does)."""
+    s = stats["top_stress"]
+    phi = stats["packing_fraction"]
+    out = []
+    for level in sigma:
+        idx = np.nonzero(s >= level)[0]
+        if idx.size == 0:
+            out.append(float("nan"))
+            continue
+        k = int(idx[0])
+        if k == 0:
+            out.append(float(phi[0]))
+            continue
+        t = (level - s[k - 1]) / (s[k] - s[k - 1])
+        out.append(float((1 - t) * phi[k - 1] + t * phi[k]))
+    return np.array(out)
+
+
+def stress_at_phi(stats, target):
+    """The top stress at the first row where phi reaches @p target."""
+    phi = stats["packing_fraction"]
+    idx = np.nonzero(phi >= target)[0]
+    return float(stats["top_stress"][idx[0]]) if idx.size else float("nan")
+
+
+def finish(rec):
+    rec["phi_end"] = rec["eps_end"] = rec["t_phi"] = float("nan")
+    rec["wall_to_phi"] = float("nan")
+    if rec["status"] == "ok" and rec["steps"] > 0:
+        st = rec["stats"]
+        rec["phi_end"] = float(st["packing_fraction"][-1])
+        rec["eps_end"] = float(st["vertical_strain"][-1])
+        idx = np.nonzero(st["packing_fraction"] >= PHI_TARGET)[0]
+        if idx.size:
+            rec["t_phi"] = float(st["time"][idx[0]])
+    rec["energy_excess_end"] = rec["energy_excess_max"] = float("nan")
+    if rec["status"] == "ok" and rec["steps"] > 0:
+        e = rec["stats"]["energy_excess"]
+        rec["energy_excess_end"] = float(e[-1])
+        rec["energy_excess_max"] = float(np.max(e))
+    rec["error"] = rec["speedup"] = float("nan")
+    return rec
+
+
+def main(ctx):
+    end_time, fixed_modes, max_steps = END_TIME, FIXED_MODES, MAX_STEPS
+    if ctx.quick:
+        end_time = QUICK["END_TIME"]
+        fixed_modes, max_steps = QUICK["FIXED_MODES"], QUICK["MAX_STEPS"]
+    runner = ctx.runner(NAME)
+    runner.expected = len(fixed_modes) + len(max_steps)
+    records = []
+    for mode in fixed_modes:
+        records.append(finish(runner.run(make_run("fixed", end_time, mode))))
+    for m in max_steps:
+        records.append(finish(runner.run(make_run("adaptive", end_time,
+                                                  max_dt=m))))
+    ref = next((r for r in records if r["group"] == "fixed"
+                and r["status"] == "ok"), None)
+    levels = None
+    if ref is not None:
+        lo = stress_at_phi(ref["stats"], PHI_LO)
+        hi = stress_at_phi(ref["stats"], PHI_TARGET)
+        if ctx.quick or not (math.isfinite(lo) and math.isfinite(hi)):
+            s = ref["stats"]["top_stress"]
+            lo, hi = max(float(np.max(s)) * 0.1, 1.0), float(np.max(s))
+        levels = np.geomspace(lo, hi, SIGMA_LEVELS)
+        phi_ref = first_passage(ref["stats"], levels)
+        for r in records:
+            if r["status"] != "ok":
+                continue
+            phi = first_passage(r["stats"], levels)
+            r["error"] = float(np.nanmax(np.abs(phi / phi_ref - 1))) \
+                if np.any(np.isfinite(phi)) else float("nan")
+            r["speedup"] = ref["wall_s"] / r["wall_s"]
+    ctx.n_runs[NAME] = len(records)
+    bl.write_csv(ctx.results_csv(NAME), records, CSV_COLUMNS)
+    fig = make_figure(ctx, records, levels)
+    ctx.write_section(NAME, report(ctx, records, ref, levels, fig,
+                                   end_time))
+
+
+def make_figure(ctx, records, levels):
+    import matplotlib.pyplot as plt
+    path = ctx.figure("adaptive_phi_sigma.png")
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for k, r in enumerate(records):
+        if r["status"] != "ok":
+            continue
+        st = r["stats"]
+        s = np.maximum.accumulate(st["top_stress"])
+        label = ("fixed 0.1 us, %s" % r["mode"] if r["group"] == "fixed"
+                 else "adaptive, max %g us" % (r["max_dt"] * 1e6))
+        ax.semilogx(np.maximum(s, 1.0), st["packing_fraction"],
+                    "-", color="C%d" % k, label=label)
+    if levels is not None:
+        ax.axvspan(levels[0], levels[-1], color="0.9", zorder=0,
+                   label="where the error is measured")
+    ax.set_xlabel("sigma: top-wall stress, running maximum [Pa]")
+    ax.set_ylabel("packing fraction phi")
+    ax.set_title("30 disks, mu = 0: phi(sigma), fixed and adaptive steps",
+                 fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def report(ctx, records, ref, levels, fig, end_time):
+    lines = ["## adaptive: the compaction to phi = 0.95 on adaptive steps "
+             "(prm/compaction.prm)", "", ctx.header(NAME, records), ""]
+    lines += [
+        "**What was run.** The 30-disk compaction, `prm/compaction.prm` "
+        "(frictionless, neo-Hookean, h = R/5), with the paper's Newton "
+        "tolerances %s, serial, to t = %s s: at the paper's fixed step "
+        "0.1 us (`Tangent update` = %s) and on adaptive steps from 0.1 us "
+        "(`Time/Adaptive`, the scene's growth and cut factors and "
+        "displacement limit; `Maximum time step` = %s us). The error of "
+        "phi(sigma): phi where the top-wall stress first reaches sigma, at "
+        "%d stresses log-spaced between those the fixed run (Newton's "
+        "method) first reaches at phi = %g and %g, against that run's: the "
+        "largest relative difference. The speed-up: the fixed run's wall "
+        "time (setup included) over the run's." % (
+            ", ".join("`%s` = %s" % kv for kv in PAPER), fmt(end_time),
+            " and ".join("`%s`" % m for m in sorted(
+                {r["mode"] for r in records if r["group"] == "fixed"})),
+            ", ".join("%g" % (r["max_dt"] * 1e6) for r in records
+                      if r["group"] == "adaptive"),
+            SIGMA_LEVELS, PHI_LO, PHI_TARGET), "",
+        "Every run sets `Contact/Overlap recovery speed` = 0.5 m/s. "
+        "Without it (the default, no limit) the fixed 0.1 us runs stop on "
+        "the energy check at t = 67 us (step 673, energy_excess 0.2505), "
+        "and without the check they fail at t = 0.28 ms (step 2889: a "
+        "nodal displacement beyond a cell), before phi = 0.95. The energy "
+        "they gain is not the time step's error: it grows as the step "
+        "shrinks (energy_excess at t = 40 us: -0.004 at 1 us steps, +0.010 "
+        "at 0.4 us, +0.099 at 0.1 us, the same with the tolerances "
+        "1e-3/1e-6); it is the gap rule's: 'Contact/Gap rule = inelastic' "
+        "(and 'displacement') close a negative gap, an overlap of the "
+        "outlines, within one step, a speed of order |g|/dt; with "
+        "'clipped' (no correction of overlaps) energy_excess stays "
+        "negative (-0.055 at 40 us). With the recovery speed limited to "
+        "0.5 m/s: +0.0055 at 40 us, overlap_area 1.2e-4 (unlimited: "
+        "6.4e-5; clipped 6.1e-4). The column 'largest energy_excess' "
+        "gives each run's.", ""]
+    if levels is not None:
+        lines += ["Stresses compared: %s to %s Pa." % (fmt(levels[0]),
+                                                      fmt(levels[-1])), ""]
+    rows = []
+    for r in records:
+        rows.append([
+            "fixed 0.1 us" if r["group"] == "fixed"
+            else "adaptive, max %g us" % (r["max_dt"] * 1e6),
+            r["mode"], "ok" if r["status"] == "ok"
+            else "failed: " + r["message"][:100],
+            "%d" % r["steps"], fmt(r["newton_mean"]), seconds(r["wall_s"]),
+            fmt(r["phi_end"], 4), fmt(r["t_phi"]),
+            fmt(r["energy_excess_max"]),
+            pct(r["error"], 2) if math.isfinite(r["error"]) else "-",
+            fmt(r["speedup"]) if math.isfinite(r["speedup"]) else "-"])
+    lines += [bl.markdown_table(
+        ["steps", "tangent update", "status", "steps", "Newton/step",
+         "wall", "phi at the end", "t where phi = 0.95 [s]",
+         "largest energy_excess",
+         "phi(sigma) error", "speed-up against fixed (Newton)"], rows), ""]
+    good = [r for r in records if r["group"] == "adaptive"
+            and r["status"] == "ok" and math.isfinite(r["speedup"])]
+    if good and ref is not None:
+        ok = [r for r in good if r["error"] <= TARGET_ERROR]
+        best = max(ok or good, key=lambda r: r["speedup"])
+        met = (best["speedup"] >= TARGET_SPEEDUP
+               and best["error"] <= TARGET_ERROR
+               and math.isfinite(best["t_phi"]))
+        lines += ["### The target", "", bl.markdown_table(
+            ["target", "measured", "target value", ""],
+            [["wall time to phi = 0.95, fixed 0.1 us steps over adaptive",
+              "%.3g (adaptive, max %g us; phi(sigma) within %s)" % (
+                  best["speedup"], best["max_dt"] * 1e6, pct(best["error"], 2)),
+              ">= %d with phi(sigma) within %s" % (TARGET_SPEEDUP,
+                                                   pct(TARGET_ERROR, 1)),
+              "**met**" if met else "**not met**"]]), ""]
+    lines += ["![phi against sigma](%s)" % ctx.figure_link(fig), ""]
+    return "\n".join(lines)
