@@ -173,6 +173,7 @@ def make_figure(ctx, records, levels):
     if levels is not None:
         ax.axvspan(levels[0], levels[-1], color="0.9", zorder=0,
                    label="where the error is measured")
+    ax.set_xlim(left=1e4)
     ax.set_xlabel("sigma: top-wall stress, running maximum [Pa]")
     ax.set_ylabel("packing fraction phi")
     ax.set_title("30 disks, mu = 0: phi(sigma), fixed and adaptive steps",
