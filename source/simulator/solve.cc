@@ -413,7 +413,8 @@ namespace mpmcd
     // A body's tangent is assembled where its points are and summed on its
     // owner; every rank builds the pattern of a body whose points are on
     // several ranks, so that all take part in the one exchange. The pattern
-    // is built once a step and kept over the Newton iterations.
+    // is kept while the body's nodes are (setup_body_dofs() drops it when
+    // they change); only bodies without a factorisation are assembled.
     unsigned int n_renewed = 0;
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
