@@ -210,6 +210,22 @@ namespace mpmcd_tests
       }
     return max_difference;
   }
+
+  /**
+   * Whether @p a and @p b have the same rows and columns and the same value
+   * (the same bits: no tolerance, no floor) in every one of them.
+   */
+  inline bool
+  identical_statistics(const mpmcd::Statistics &a, const mpmcd::Statistics &b)
+  {
+    if (a.n_rows() != b.n_rows() || a.column_names() != b.column_names())
+      return false;
+    for (unsigned int r = 0; r < a.n_rows(); ++r)
+      for (const auto &name : a.column_names())
+        if (a.get(name, r) != b.get(name, r))
+          return false;
+    return true;
+  }
 } // namespace mpmcd_tests
 
 using namespace dealii;

@@ -240,6 +240,8 @@ namespace mpmcd
     std::array<Tensor<1, dim>, BackgroundGrid<dim>::max_support> gradients;
     /** Displacement gradient of the current Newton iterate. */
     Tensor<2, dim> displacement_gradient;
+    /** First stress of the step's current Newton iterate. */
+    Tensor<2, dim> step_stress;
   };
 
 
@@ -657,6 +659,22 @@ namespace mpmcd
     assemble_and_factorise_tangent();
 
     /**
+     * The material part of the tangents to be renewed, summed over the
+     * points in floating point (in the order of the points, and over the
+     * ranks for a body whose points several ranks hold).
+     */
+    void
+    assemble_tangents();
+
+    /**
+     * The same in exact sums ('Solver/Reproducible sums'): the entries on
+     * and above the diagonal, mirrored below, independent of the order of
+     * the points and of the ranks.
+     */
+    void
+    assemble_tangents_exactly();
+
+    /**
      * How far body @p b's mass term has moved from its kept factorisation:
      * max_i 4/dt^2 |m_i - m_i,factorised| / K_ii,factorised (infinity
      * without one).
@@ -947,6 +965,11 @@ namespace mpmcd
      */
     std::vector<std::array<NodeIndex, BackgroundGrid<dim>::max_support>>
       support_nodes;
+    /**
+     * The points' step tangents (by local index), between the two passes
+     * of assemble_and_factorise_tangent().
+     */
+    std::vector<Tensor<4, dim>> point_tangents;
 
     std::vector<WallState<dim>> wall_states;
     double                      initial_box_height;

@@ -376,6 +376,21 @@ namespace mpmcd
         "than this fraction of its diagonal at some node (the solves with it "
         "are then those of a tangent off by at most this fraction, which "
         "Newton's iterations correct).");
+      prm.declare_entry(
+        "Reproducible sums",
+        "false",
+        Patterns::Bool(),
+        "Whether the sums over the material points (the transfer to the "
+        "grid, the internal forces, the tangents, the statistics) are exact: "
+        "each term rounded to a multiple of 2^-96 of the largest and added "
+        "as an integer, so that the result does not depend on the order of "
+        "the points or on how they are split over the ranks. A run then "
+        "gives the same bits on any number of ranks, with or without a "
+        "repartition, and across a restart on another rank count. With "
+        "'false', floating-point sums, whose round-off differs between rank "
+        "counts (agreement to about 1e-12 after a few steps, less in small "
+        "quantities such as spins). Costs about a quarter more time per "
+        "step at the paper's settings (doc/benchmarks.md).");
       prm.declare_entry("Linear solver tolerance",
                         "1e-12",
                         Patterns::Double(0),
@@ -853,6 +868,7 @@ namespace mpmcd
     linear_tolerance       = prm.get_double("Linear solver tolerance");
     tangent_update         = prm.get("Tangent update");
     tangent_drift          = prm.get_double("Tangent drift");
+    reproducible_sums      = prm.get_bool("Reproducible sums");
     prm.leave_subsection();
 
     prm.enter_subsection("Contact");

@@ -1,3 +1,4 @@
+#include <mpmcd/base/exact_sum.h>
 #include <mpmcd/contact/polygon_overlap.h>
 #include <mpmcd/output/point_output.h>
 #include <mpmcd/scene/packing.h>
@@ -26,8 +27,10 @@ namespace mpmcd
     // Sums over the points: energies, and per body mass, m x, m v, and the
     // moments m x^2, m y^2 and m (x v_y - y v_x) about the origin for the
     // angular velocity. Minima: the points' distance to each wall.
+    // With 'Solver/Reproducible sums' they are exact, the same on any
+    // number of ranks (the spin is a small difference of large moments).
     const unsigned int  per = 1 + 2 * dim + 3;
-    std::vector<double> sums(3 + nb * per, 0.);
+    TermSum             terms(3 + nb * per, parameters.reproducible_sums);
     std::vector<double> minima(nw, std::numeric_limits<double>::max());
     for (const auto &particle : particle_handler)
       {
@@ -47,22 +50,23 @@ namespace mpmcd
              k < SymmetricTensor<2, dim>::n_independent_components;
              ++k)
           stress.access_raw_entry(k) = props[P::stress + k];
-        sums[0] += 0.5 * m * v.norm_square();
-        sums[1] +=
-          props[P::volume] *
-          parameters.bodies[b].material->strain_energy_density(stress, F);
-        sums[2] += props[P::volume];
-        double          *body = &sums[3 + b * per];
-        const Point<dim> x    = particle.get_location();
-        body[0] += m;
+        terms.add(0, 0.5 * m * v.norm_square());
+        terms.add(1,
+                  props[P::volume] *
+                    parameters.bodies[b].material->strain_energy_density(stress,
+                                                                         F));
+        terms.add(2, props[P::volume]);
+        const unsigned int body = 3 + b * per;
+        const Point<dim>   x    = particle.get_location();
+        terms.add(body, m);
         for (unsigned int d = 0; d < dim; ++d)
           {
-            body[1 + d] += m * x[d];
-            body[1 + dim + d] += m * v[d];
+            terms.add(body + 1 + d, m * x[d]);
+            terms.add(body + 1 + dim + d, m * v[d]);
           }
-        body[1 + 2 * dim] += m * x[0] * x[0];
-        body[2 + 2 * dim] += m * x[1] * x[1];
-        body[3 + 2 * dim] += m * (x[0] * v[1] - x[1] * v[0]);
+        terms.add(body + 1 + 2 * dim, m * x[0] * x[0]);
+        terms.add(body + 2 + 2 * dim, m * x[1] * x[1]);
+        terms.add(body + 3 + 2 * dim, m * (x[0] * v[1] - x[1] * v[0]));
         for (unsigned int w = 0; w < nw; ++w)
           {
             minima[w] =
@@ -71,9 +75,8 @@ namespace mpmcd
                          parameters.walls[w].normal);
           }
       }
-    Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()),
-                        mpi_communicator,
-                        ArrayView<double>(sums.data(), sums.size()));
+    std::vector<double> sums;
+    terms.sum_over_ranks(mpi_communicator, sums);
     Utilities::MPI::min(ArrayView<const double>(minima.data(), minima.size()),
                         mpi_communicator,
                         ArrayView<double>(minima.data(), minima.size()));
@@ -571,26 +574,26 @@ namespace mpmcd
     using P               = PointProperty<dim>;
     const unsigned int nb = fields.size();
     // Per body: m, m x, m y, V, and the moments m x^2, m x y, m y^2.
+    // With 'Solver/Reproducible sums', exact sums.
     constexpr unsigned int per = 7;
-    std::vector<double>    sums(nb * per, 0.);
+    TermSum                terms(nb * per, parameters.reproducible_sums);
     for (const auto &particle : particle_handler)
       {
         const auto         props = particle.get_properties();
         const unsigned int b     = static_cast<unsigned int>(props[P::body_id]);
         const double       m     = props[P::mass];
         const Point<dim>   x     = particle.get_location();
-        double *const      s     = &sums[b * per];
-        s[0] += m;
-        s[1] += m * x[0];
-        s[2] += m * x[1];
-        s[3] += props[P::volume];
-        s[4] += m * x[0] * x[0];
-        s[5] += m * x[0] * x[1];
-        s[6] += m * x[1] * x[1];
+        const unsigned int s     = b * per;
+        terms.add(s, m);
+        terms.add(s + 1, m * x[0]);
+        terms.add(s + 2, m * x[1]);
+        terms.add(s + 3, props[P::volume]);
+        terms.add(s + 4, m * x[0] * x[0]);
+        terms.add(s + 5, m * x[0] * x[1]);
+        terms.add(s + 6, m * x[1] * x[1]);
       }
-    Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()),
-                        mpi_communicator,
-                        ArrayView<double>(sums.data(), sums.size()));
+    std::vector<double> sums;
+    terms.sum_over_ranks(mpi_communicator, sums);
     if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
 

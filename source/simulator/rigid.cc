@@ -1,3 +1,4 @@
+#include <mpmcd/base/exact_sum.h>
 #include <mpmcd/simulator.h>
 
 #include <deal.II/base/mpi.h>
@@ -49,8 +50,9 @@ namespace mpmcd
     AssertThrow(dim == 2,
                 ExcMessage("Rigid bodies are implemented in 2D only."));
 
-    // Per body: m, m x, m y, m (x^2 + y^2).
-    std::vector<double> sums(4 * nb, 0.);
+    // Per body: m, m x, m y, m (x^2 + y^2), with
+    // 'Solver/Reproducible sums' in exact sums.
+    TermSum terms(4 * nb, parameters.reproducible_sums);
     for (const auto &particle : particle_handler)
       {
         const auto         props = particle.get_properties();
@@ -59,14 +61,13 @@ namespace mpmcd
           continue;
         const double     m = props[P::mass];
         const Point<dim> x = particle.get_location();
-        sums[4 * b] += m;
-        sums[4 * b + 1] += m * x[0];
-        sums[4 * b + 2] += m * x[1];
-        sums[4 * b + 3] += m * x.norm_square();
+        terms.add(4 * b, m);
+        terms.add(4 * b + 1, m * x[0]);
+        terms.add(4 * b + 2, m * x[1]);
+        terms.add(4 * b + 3, m * x.norm_square());
       }
-    Utilities::MPI::sum(ArrayView<const double>(sums.data(), sums.size()),
-                        mpi_communicator,
-                        ArrayView<double>(sums.data(), sums.size()));
+    std::vector<double> sums;
+    terms.sum_over_ranks(mpi_communicator, sums);
     for (unsigned int b = 0; b < nb; ++b)
       if (is_rigid(b))
         {

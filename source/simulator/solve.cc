@@ -1,3 +1,4 @@
+#include <mpmcd/base/exact_sum.h>
 #include <mpmcd/simulator.h>
 
 #include <deal.II/base/mpi.h>
@@ -319,8 +320,10 @@ namespace mpmcd
     std::vector<unsigned int> offset(n + 1, 0);
     for (unsigned int b = 0; b < n; ++b)
       offset[b + 1] = offset[b] + fields[b].dofs.n_dofs();
-    std::vector<double> buffer(offset[n], 0.);
 
+    // The first stresses, then their forces in exact sums (ExactSum), whose
+    // bound is the largest V |P| |grad N| over all ranks.
+    double largest = 0;
     for (const auto &particle : particle_handler)
       {
         PointCache<dim> &c = cache[particle.get_local_index()];
@@ -360,23 +363,39 @@ namespace mpmcd
                       format_number(J_step) +
                       "). Reduce 'Time/Time step' or refine 'Grid/"
                       "Cell size'."));
-        const Tensor<2, dim> P_step =
-          parameters.bodies[c.body].material->step_stress(state);
-
-        const double  V    = props[P::volume];
-        double *const base = buffer.data() + offset[c.body];
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
+        c.step_stress = parameters.bodies[c.body].material->step_stress(state);
+        if (parameters.reproducible_sums)
           {
-            const Tensor<1, dim> f = -V * (P_step * c.gradients[v]);
-            for (unsigned int d = 0; d < dim; ++d)
-              base[c.nodes[v] * dim + d] += f[d];
+            double gradient = 0;
+            for (unsigned int v = 0; v < c.n_nodes; ++v)
+              gradient = std::max(gradient, c.gradients[v].norm());
+            largest =
+              std::max(largest,
+                       props[P::volume] * c.step_stress.norm() * gradient);
           }
       }
-    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 &&
-        !buffer.empty())
-      Utilities::MPI::sum(ArrayView<const double>(buffer.data(), buffer.size()),
-                          mpi_communicator,
-                          ArrayView<double>(buffer.data(), buffer.size()));
+    if (parameters.reproducible_sums)
+      largest = Utilities::MPI::max(largest, mpi_communicator);
+
+    ExactSum sum;
+    sum.reinit(offset[n], largest, parameters.reproducible_sums);
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const double      V    = particle.get_properties()[P::volume];
+        const std::size_t base = offset[c.body];
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          {
+            const Tensor<1, dim> f = -V * (c.step_stress * c.gradients[v]);
+            for (unsigned int d = 0; d < dim; ++d)
+              sum.add(base + c.nodes[v] * dim + d, f[d]);
+          }
+      }
+    sum.sum_over_ranks(mpi_communicator);
+    std::vector<double> buffer;
+    sum.values(buffer);
 
     for (unsigned int b = 0; b < n; ++b)
       {
@@ -407,8 +426,6 @@ namespace mpmcd
     const unsigned int reach = parameters.shape_functions == "gimp" ? 2 : 1;
     const unsigned int rank =
       Utilities::MPI::this_mpi_process(mpi_communicator);
-    const unsigned int n_ranks =
-      Utilities::MPI::n_mpi_processes(mpi_communicator);
 
     // A body's tangent is assembled where its points are and summed on its
     // owner; every rank builds the pattern of a body whose points are on
@@ -440,6 +457,82 @@ namespace mpmcd
         field.matrix = std::make_unique<SparseMatrix<double>>(*field.sparsity);
       }
 
+    if (parameters.reproducible_sums)
+      assemble_tangents_exactly();
+    else
+      assemble_tangents();
+
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        BodyField<dim> &field = fields[b];
+        if (field.factorised)
+          continue;
+        field.factorised      = true;
+        field.factorised_dt   = dt;
+        field.factorised_step = step;
+        if (owner_rank[b] != rank)
+          continue;
+        for (unsigned int i = 0; i < field.dofs.n_dofs(); ++i)
+          field.matrix->add(i, i, 4 / (dt * dt) * field.mass[i]);
+        if (parameters.tangent_update == "when needed")
+          {
+            field.factorised_mass = field.mass;
+            field.factorised_diagonal.reinit(field.mass.size());
+            for (unsigned int i = 0; i < field.mass.size(); ++i)
+              field.factorised_diagonal[i] = field.matrix->diag_element(i);
+          }
+
+        if (field.dofs.n_dofs() == 0)
+          ;
+        else if (parameters.linear_solver != "cg-amg")
+          {
+            // A band Cholesky where its cost n kd^2 stays small (about
+            // 10 ms), and a symmetric positive definite tangent; sparse LU
+            // otherwise.
+            const double n  = field.dofs.n_dofs();
+            const double kd = BandCholesky::half_bandwidth(*field.matrix);
+            if (parameters.linear_solver == "direct" &&
+                n * (kd + 1) * (kd + 1) <= 2.5e7)
+              {
+                field.band = std::make_unique<BandCholesky>();
+                if (!field.band->factorize(*field.matrix))
+                  field.band.reset();
+              }
+            if (!field.band)
+              {
+                field.direct = std::make_unique<SparseDirectUMFPACK>();
+                field.direct->initialize(*field.matrix);
+              }
+          }
+        else
+          {
+            field.amg_matrix =
+              std::make_unique<TrilinosWrappers::SparseMatrix>();
+            field.amg_matrix->reinit(*field.matrix);
+            field.amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+            TrilinosWrappers::PreconditionAMG::AdditionalData data;
+            data.elliptic              = true;
+            data.higher_order_elements = false;
+            data.smoother_sweeps       = 2;
+            data.aggregation_threshold = 0.02;
+            field.amg->initialize(*field.amg_matrix, data);
+          }
+      }
+    n_factorisations += n_renewed;
+    return n_renewed;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::assemble_tangents()
+  {
+    using P = PointProperty<dim>;
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
     constexpr unsigned int max_support = BackgroundGrid<dim>::max_support;
     std::array<unsigned int, max_support>                  order;
     std::array<types::global_dof_index, max_support * dim> columns;
@@ -538,65 +631,134 @@ namespace mpmcd
                 it->value() = values[k++];
             }
       }
+  }
 
-    for (unsigned int b = 0; b < fields.size(); ++b)
+
+
+  template <int dim>
+  void
+  Simulator<dim>::assemble_tangents_exactly()
+  {
+    using P = PointProperty<dim>;
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    // The entries are exact sums (ExactSum) over the points, in one
+    // sum for the bodies split over ranks (the same layout on every rank)
+    // and one for the rest, so that a tangent does not depend on how the
+    // points are split or ordered. Their bound, the largest V |C| |grad N|^2
+    // over all ranks, from the points' tangents C, kept for the second pass.
+    const auto assembled_here = [&](const unsigned int b) {
+      return !fields[b].factorised && (body_split[b] || owner_rank[b] == rank);
+    };
+    std::vector<std::size_t> offset(fields.size(), 0);
+    std::size_t              n_split = 0, n_entries = 0;
+    for (const bool split : {true, false})
+      for (unsigned int b = 0; b < fields.size(); ++b)
+        if (assembled_here(b) && body_split[b] == split)
+          {
+            offset[b] = n_entries;
+            n_entries += fields[b].sparsity->n_nonzero_elements();
+            if (split)
+              n_split = n_entries;
+          }
+
+    point_tangents.resize(cache.size());
+    double largest = 0;
+    for (const auto &particle : particle_handler)
       {
-        BodyField<dim> &field = fields[b];
-        if (field.factorised)
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (fields[c.body].factorised)
           continue;
-        field.factorised      = true;
-        field.factorised_dt   = dt;
-        field.factorised_step = step;
-        if (owner_rank[b] != rank)
-          continue;
-        for (unsigned int i = 0; i < field.dofs.n_dofs(); ++i)
-          field.matrix->add(i, i, 4 / (dt * dt) * field.mass[i]);
-        if (parameters.tangent_update == "when needed")
-          {
-            field.factorised_mass = field.mass;
-            field.factorised_diagonal.reinit(field.mass.size());
-            for (unsigned int i = 0; i < field.mass.size(); ++i)
-              field.factorised_diagonal[i] = field.matrix->diag_element(i);
-          }
+        const auto         props = particle.get_properties();
+        MaterialState<dim> state;
+        state.displacement_gradient = c.displacement_gradient;
+        for (unsigned int k = 0;
+             k < SymmetricTensor<2, dim>::n_independent_components;
+             ++k)
+          state.old_stress.access_raw_entry(k) = props[P::stress + k];
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            state.old_deformation_gradient[d][e] =
+              props[P::deformation_gradient + d * dim + e];
+        Tensor<4, dim> &C = point_tangents[particle.get_local_index()];
+        C = parameters.bodies[c.body].material->step_tangent(state);
+        double gradient = 0;
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          gradient = std::max(gradient, c.gradients[v].norm());
+        largest =
+          std::max(largest, props[P::volume] * C.norm() * gradient * gradient);
+      }
+    largest = Utilities::MPI::max(largest, mpi_communicator);
 
-        if (field.dofs.n_dofs() == 0)
-          ;
-        else if (parameters.linear_solver != "cg-amg")
+    ExactSum split_sum, local_sum;
+    split_sum.reinit(n_split, largest);
+    local_sum.reinit(n_entries - n_split, largest);
+
+    constexpr unsigned int max_support = BackgroundGrid<dim>::max_support;
+    std::array<types::global_dof_index, max_support * dim> columns;
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (fields[c.body].factorised)
+          continue;
+        const unsigned int     nc       = c.n_nodes;
+        const BodyField<dim>  &field    = fields[c.body];
+        const SparsityPattern &sparsity = *field.sparsity;
+        const Tensor<4, dim>  &C = point_tangents[particle.get_local_index()];
+        const double           V = particle.get_properties()[P::volume];
+        const bool             split = body_split[c.body];
+        ExactSum              &sum   = split ? split_sum : local_sum;
+        const std::size_t      start = offset[c.body] - (split ? 0 : n_split);
+
+        for (unsigned int q = 0; q < nc; ++q)
+          for (unsigned int k = 0; k < dim; ++k)
+            columns[q * dim + k] = c.nodes[q] * dim + k;
+
+        // K_ab,ik = V sum_jl g_a,j C_ijkl g_b,l, through T = g_a . C. C has
+        // major symmetry, so K is symmetric: only the entries on and above
+        // the diagonal are summed, and mirrored below.
+        for (unsigned int p = 0; p < nc; ++p)
           {
-            // A band Cholesky where its cost n kd^2 stays small (about
-            // 10 ms), and a symmetric positive definite tangent; sparse LU
-            // otherwise.
-            const double n  = field.dofs.n_dofs();
-            const double kd = BandCholesky::half_bandwidth(*field.matrix);
-            if (parameters.linear_solver == "direct" &&
-                n * (kd + 1) * (kd + 1) <= 2.5e7)
+            const Tensor<1, dim> &ga = c.gradients[p];
+            Tensor<3, dim>        T;
+            for (unsigned int i = 0; i < dim; ++i)
+              for (unsigned int j = 0; j < dim; ++j)
+                for (unsigned int k = 0; k < dim; ++k)
+                  for (unsigned int l = 0; l < dim; ++l)
+                    T[i][k][l] += ga[j] * C[i][j][k][l];
+            for (unsigned int q = p; q < nc; ++q)
               {
-                field.band = std::make_unique<BandCholesky>();
-                if (!field.band->factorize(*field.matrix))
-                  field.band.reset();
+                const Tensor<1, dim> &gb = c.gradients[q];
+                for (unsigned int i = 0; i < dim; ++i)
+                  for (unsigned int k = (q == p ? i : 0); k < dim; ++k)
+                    {
+                      const auto row = columns[p * dim + i],
+                                 col = columns[q * dim + k];
+                      sum.add(start + sparsity(std::min(row, col),
+                                               std::max(row, col)),
+                              V * (T[i][k] * gb));
+                    }
               }
-            if (!field.band)
-              {
-                field.direct = std::make_unique<SparseDirectUMFPACK>();
-                field.direct->initialize(*field.matrix);
-              }
-          }
-        else
-          {
-            field.amg_matrix =
-              std::make_unique<TrilinosWrappers::SparseMatrix>();
-            field.amg_matrix->reinit(*field.matrix);
-            field.amg = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-            TrilinosWrappers::PreconditionAMG::AdditionalData data;
-            data.elliptic              = true;
-            data.higher_order_elements = false;
-            data.smoother_sweeps       = 2;
-            data.aggregation_threshold = 0.02;
-            field.amg->initialize(*field.amg_matrix, data);
           }
       }
-    n_factorisations += n_renewed;
-    return n_renewed;
+    split_sum.sum_over_ranks(mpi_communicator);
+
+    // The owners' matrices from the sums.
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      if (assembled_here(b) && owner_rank[b] == rank)
+        {
+          const bool             split    = body_split[b];
+          const ExactSum        &sum      = split ? split_sum : local_sum;
+          const std::size_t      start    = offset[b] - (split ? 0 : n_split);
+          const SparsityPattern &sparsity = *fields[b].sparsity;
+          for (auto it = fields[b].matrix->begin();
+               it != fields[b].matrix->end();
+               ++it)
+            it->value() =
+              sum.value(start + (it->row() <= it->column() ?
+                                   it->global_index() :
+                                   sparsity(it->column(), it->row())));
+        }
   }
 
 

@@ -1,30 +1,15 @@
+#include <mpmcd/base/exact_sum.h>
 #include <mpmcd/simulator.h>
 
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
 namespace mpmcd
 {
-  namespace
-  {
-    /**
-     * Sum @p v over all ranks, in place.
-     */
-    void
-    sum_in_place(std::vector<double> &v, const MPI_Comm comm)
-    {
-      if (Utilities::MPI::n_mpi_processes(comm) > 1 && !v.empty())
-        Utilities::MPI::sum(ArrayView<const double>(v.data(), v.size()),
-                            comm,
-                            ArrayView<double>(v.data(), v.size()));
-    }
-  } // namespace
-
-
-
   template <int dim>
   double
   Simulator<dim>::point_half_width(const unsigned int b) const
@@ -195,7 +180,51 @@ namespace mpmcd
     std::vector<unsigned int> offset(n + 1, 0);
     for (unsigned int b = 0; b < n; ++b)
       offset[b + 1] = offset[b] + 4 * fields[b].dofs.n_dofs();
-    std::vector<double> buffer(offset[n], 0.);
+
+    // With 'Reproducible sums', exact sums (ExactSum), so that the nodal
+    // fields do not depend on how the points are split over the ranks.
+    // Their bounds, the largest terms over all ranks: m, m |v_d|, m |a_d|
+    // and m |grad_d N|.
+    const bool            exact   = parameters.reproducible_sums;
+    std::array<double, 4> largest = {{0., 0., 0., 0.}};
+    if (exact)
+      {
+        for (const auto &particle : particle_handler)
+          {
+            const PointCache<dim> &c     = cache[particle.get_local_index()];
+            const auto             props = particle.get_properties();
+            const double           m     = props[P::mass];
+            largest[0]                   = std::max(largest[0], m);
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                largest[1] =
+                  std::max(largest[1], m * std::abs(props[P::velocity + d]));
+                largest[2] = std::max(largest[2],
+                                      m * std::abs(props[P::acceleration + d]));
+                for (unsigned int v = 0; v < c.n_nodes; ++v)
+                  largest[3] =
+                    std::max(largest[3], m * std::abs(c.gradients[v][d]));
+              }
+          }
+        if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
+          Utilities::MPI::max(ArrayView<const double>(largest.data(), 4),
+                              mpi_communicator,
+                              ArrayView<double>(largest.data(), 4));
+      }
+    std::vector<double> bounds(offset[n]);
+    for (unsigned int b = 0; b < n; ++b)
+      {
+        const unsigned int nd = fields[b].dofs.n_dofs();
+        for (unsigned int q = 0; q < 4; ++q)
+          std::fill(bounds.begin() + offset[b] + q * nd,
+                    bounds.begin() + offset[b] + (q + 1) * nd,
+                    largest[q]);
+      }
+    ExactSum sum;
+    if (exact)
+      sum.reinit(bounds);
+    else
+      sum.reinit(offset[n], 0., false);
 
     for (const auto &particle : particle_handler)
       {
@@ -203,21 +232,24 @@ namespace mpmcd
         const auto             props = particle.get_properties();
         const double           m     = props[P::mass];
         const unsigned int     nd    = fields[c.body].dofs.n_dofs();
-        double *const          base  = buffer.data() + offset[c.body];
+        const std::size_t      base  = offset[c.body];
         for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
             const double w = c.values[v] * m;
+            // The mass once per node, in its first component's entry.
+            sum.add(base + c.nodes[v] * dim, w);
             for (unsigned int d = 0; d < dim; ++d)
               {
-                const unsigned int i = c.nodes[v] * dim + d;
-                base[i] += w;
-                base[nd + i] += w * props[P::velocity + d];
-                base[2 * nd + i] += w * props[P::acceleration + d];
-                base[3 * nd + i] += m * c.gradients[v][d];
+                const std::size_t i = base + c.nodes[v] * dim + d;
+                sum.add(nd + i, w * props[P::velocity + d]);
+                sum.add(2 * nd + i, w * props[P::acceleration + d]);
+                sum.add(3 * nd + i, m * c.gradients[v][d]);
               }
           }
       }
-    sum_in_place(buffer, mpi_communicator);
+    sum.sum_over_ranks(mpi_communicator);
+    std::vector<double> buffer;
+    sum.values(buffer);
 
     // The body force at the end of the step, where the residual is taken.
     const Tensor<1, dim> gravity = parameters.gravity_at(time + dt);
@@ -228,7 +260,7 @@ namespace mpmcd
         const double      *base  = buffer.data() + offset[b];
         for (unsigned int i = 0; i < nd; ++i)
           {
-            const double m = base[i];
+            const double m = base[i - i % dim];
             field.mass[i]  = m;
             if (m > 0)
               {

@@ -28,6 +28,11 @@ namespace mpmcd_tests
      * checkpoints (a run without them differs by the Newton tolerance).
      */
     bool checkpoint_in_one_piece = false;
+    /**
+     * Whether the scene sums exactly ('Solver/Reproducible sums'): then its
+     * runs give the same bits on any number of ranks.
+     */
+    bool reproducible = true;
   };
 
   /**
@@ -39,7 +44,9 @@ namespace mpmcd_tests
    * kept; the run in one piece also writes a checkpoint after step 6:
    * without the renewal of the tangents at a checkpoint this scene fails),
    * the same without friction on adaptive steps, and prm/packing-30.prm's
-   * preparation with 8 rigid disks (servo-controlled top wall).
+   * preparation with 8 rigid disks (servo-controlled top wall), all with
+   * 'Solver/Reproducible sums'; last, the first scene with the default
+   * floating-point sums.
    */
   inline std::vector<RestartScene>
   restart_scenes()
@@ -61,6 +68,11 @@ namespace mpmcd_tests
     std::vector<std::pair<std::string, std::string>> adaptive = five_disks;
     adaptive.emplace_back("Time/Adaptive", "true");
     adaptive.emplace_back("Time/Time step", "2e-6");
+    const std::pair<std::string, std::string> exact = {
+      "Solver/Reproducible sums", "true"};
+    auto floating_point = friction;
+    for (auto *overrides : {&friction, &kept, &adaptive})
+      overrides->push_back(exact);
     return {{"soft disks, mu = 0.5", prm + "compaction.prm", friction},
             {"soft disks, adaptive steps", prm + "compaction.prm", adaptive},
             {"soft disks, mu = 0.5, tangents kept over steps",
@@ -69,7 +81,12 @@ namespace mpmcd_tests
              true},
             {"rigid disks, servo wall",
              prm + "packing-30.prm",
-             {{"Packing/Number of disks", "8"}}}};
+             {{"Packing/Number of disks", "8"}, exact}},
+            {"soft disks, mu = 0.5, floating-point sums",
+             prm + "compaction.prm",
+             floating_point,
+             false,
+             false}};
   }
 
   /**
@@ -174,10 +191,13 @@ namespace mpmcd_tests
     std::ostringstream bound;
     bound << tolerance;
     check(what + ": " + std::to_string(restarted.n_rows()) +
-            " rows, every column within a relative " + bound.str() +
-            " of the run in one piece",
-          difference <= tolerance && same_newton &&
-            restarted.n_rows() == reference.n_rows());
+            (tolerance == 0 ?
+               " rows, every column the same bits as the run in one piece's" :
+               " rows, every column within a relative " + bound.str() +
+                 " of the run in one piece"),
+          (tolerance == 0 ? identical_statistics(reference, restarted) :
+                            difference <= tolerance) &&
+            same_newton && restarted.n_rows() == reference.n_rows());
     if (difference > 1e-12)
       deallog << "  above 1e-12: " << worst << std::endl;
   }

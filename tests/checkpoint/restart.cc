@@ -4,14 +4,17 @@
 // disks compressed with friction, the same with the tangents kept over the
 // steps, the same on adaptive steps, eight rigid disks under a
 // servo-controlled wall; with the tangents kept the run in one piece writes
-// a checkpoint after step 6 too, since a checkpoint renews them). On two ranks
-// also across a change of the rank count: checkpoint on 2 and restart on 1,
-// checkpoint on 1 and restart on 2, each against the run in one piece on the
-// rank count it finished on, to a relative 1e-10, not 1e-12: the runs on 1 and
-// 2 ranks differ by round-off, which the first part carries into the second
-// (4.0e-12 measured in a spin). A restart that changes a parameter it must not
-// change, a damaged checkpoint and a missing one are refused with a message,
-// and the output directory is left as it was.
+// a checkpoint after step 6 too, since a checkpoint renews them; all four
+// with 'Solver/Reproducible sums', and a fifth, the first with the default
+// floating-point sums). On two ranks also across a change of the rank count:
+// checkpoint on 2 and restart on 1, checkpoint on 1 and restart on 2, each
+// against the run in one piece on the rank count it finished on. With exact
+// sums the runs on 1 and 2 ranks, and so these, are the same bits. With
+// floating-point sums they differ by round-off, which the first part carries
+// into the second: asserted to a relative 1e-10 (4.0e-12 measured in a
+// spin). A restart that changes a parameter it must not change, a damaged
+// checkpoint and a missing one are refused with a message, and the output
+// directory is left as it was.
 
 #include <filesystem>
 #include <sstream>
@@ -56,14 +59,14 @@ main(int argc, char *argv[])
 
       if (n_ranks == 2)
         {
-          // The runs in one piece on 1 and on 2 ranks differ by the order of
-          // the sums over the ranks: round-off, which grows in small
-          // quantities such as the spins of frictionless disks. A run split
-          // across a change of the rank count carries the round-off of its
-          // first part into the second: it is compared with the run in one
-          // piece on the rank count it finished on, to a relative 1e-10
-          // (measured 4.0e-12 in a spin on adaptive steps, every other
-          // column below 1e-12).
+          // With exact sums the runs on 1 and 2 ranks are the same bits.
+          // With floating-point sums they differ by the order of the sums:
+          // round-off, which grows in small quantities such as the spins of
+          // frictionless disks. A run split across a change of the rank
+          // count carries the round-off of its first part into the second:
+          // it is compared with the run in one piece on the rank count it
+          // finished on.
+          const double      tolerance = scene.reproducible ? 0. : 1e-10;
           mpmcd::Statistics one_rank;
           if (root)
             {
@@ -73,9 +76,15 @@ main(int argc, char *argv[])
               bool         same_newton;
               const double difference =
                 compare_statistics(reference, one_rank, worst, same_newton);
-              check("  the runs in one piece on 1 and 2 ranks agree to a "
-                    "relative 1e-10",
-                    difference < 1e-10 && same_newton);
+              check(scene.reproducible ?
+                      "  the runs in one piece on 1 and 2 ranks are the same "
+                      "bits" :
+                      "  the runs in one piece on 1 and 2 ranks agree to a "
+                      "relative 1e-10",
+                    (scene.reproducible ?
+                       identical_statistics(reference, one_rank) :
+                       difference <= tolerance) &&
+                      same_newton);
             }
           // Checkpoint on 2 ranks, restart on 1.
           run_first_part(scene, tag + "-2to1", K / 2, MPI_COMM_WORLD);
@@ -84,7 +93,7 @@ main(int argc, char *argv[])
               "  6 steps on 2 ranks + 6 on 1 (against 1 rank)",
               one_rank,
               run_second_part(scene, tag + "-2to1", K / 2, MPI_COMM_SELF),
-              1e-10);
+              tolerance);
           MPI_Barrier(MPI_COMM_WORLD);
           // Checkpoint on 1 rank, restart on 2.
           if (root)
@@ -94,7 +103,7 @@ main(int argc, char *argv[])
             "  6 steps on 1 rank + 6 on 2 (against 2 ranks)",
             reference,
             run_second_part(scene, tag + "-1to2", K / 2, MPI_COMM_WORLD),
-            1e-10);
+            tolerance);
         }
     }
 

@@ -13,6 +13,8 @@
 // 1e-6 rad/s). Not to 1e-12: another partition sums the points' shares of a
 // node in another order over the ranks, and the spin in the first step of
 // contact differs by a relative 4.4e-12 (logged below when above 1e-12).
+// With 'Solver/Reproducible sums' (exact sums) the two runs are the same
+// bits.
 
 #include <mpmcd/body/point_properties.h>
 
@@ -31,7 +33,9 @@ namespace
   };
 
   Run
-  run(const std::string &threshold, const std::string &directory)
+  run(const std::string &threshold,
+      const std::string &directory,
+      const bool         exact = false)
   {
     dealii::ParameterHandler prm;
     mpmcd::Parameters<2>     parameters;
@@ -49,7 +53,9 @@ namespace
                                {"Output/Directory", directory},
                                {"Output/Interval", "0"},
                                {"Output/Progress", "false"},
-                               {"Output/Timer summary", "false"}},
+                               {"Output/Timer summary", "false"},
+                               {"Solver/Reproducible sums",
+                                exact ? "true" : "false"}},
                               prm,
                               parameters);
     mpmcd::Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
@@ -109,6 +115,16 @@ main(int argc, char *argv[])
       by_cells.statistics.n_rows() == by_weight.statistics.n_rows());
   if (difference > 1e-12)
     deallog << "  above 1e-12: " << worst << std::endl;
+  {
+    const Run exact_by_cells  = run("0", "run_by_cells_exact", true);
+    const Run exact_by_weight = run("1.1", "run_by_weight_exact", true);
+    mpmcd_tests::check(
+      "With exact sums: repartitioned in mid-run, and the statistics the same "
+      "bits as without repartitions",
+      exact_by_weight.n_repartitions >= 2 &&
+        mpmcd_tests::identical_statistics(exact_by_cells.statistics,
+                                          exact_by_weight.statistics));
+  }
   double largest_force = 0;
   for (unsigned int r = 0; r < by_weight.statistics.n_rows(); ++r)
     largest_force =

@@ -164,6 +164,8 @@ namespace mpmcd
     std::string tangent_update;
     /** Relative change of a kept tangent's mass term that renews it. */
     double tangent_drift;
+    /** Whether the sums over the points are exact (ExactSum). */
+    bool reproducible_sums;
 
     /** Max-norm tolerance of the contact Gauss-Seidel. */
     double contact_tolerance;
