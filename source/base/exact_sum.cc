@@ -1,5 +1,6 @@
 #include <mpmcd/base/exact_sum.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace mpmcd
@@ -15,8 +16,9 @@ namespace mpmcd
         const double b = std::isfinite(bounds[i]) && bounds[i] > 0 ?
                            bounds[i] :
                            std::numeric_limits<double>::min();
-        // b < 2^e with e = ilogb(b) + 1.
-        scale[i] = std::ldexp(1., 96 - (std::ilogb(b) + 1));
+        // b < 2^e with e = ilogb(b) + 1; at least 2^-900, so that the scale
+        // stays finite (a bound of 0 means that every term is 0).
+        scale[i] = std::ldexp(1., 96 - std::max(std::ilogb(b) + 1, -900));
       }
     limbs.assign(3 * bounds.size(), 0);
   }

@@ -389,8 +389,10 @@ namespace mpmcd
         "repartition, and across a restart on another rank count. With "
         "'false', floating-point sums, whose round-off differs between rank "
         "counts (agreement to about 1e-12 after a few steps, less in small "
-        "quantities such as spins). Costs about a quarter more time per "
-        "step at the paper's settings (doc/benchmarks.md).");
+        "quantities such as spins). Measured on the 30-disk compaction at "
+        "the paper's settings: 1.21 times the time per step with 'Tangent "
+        "update = when needed', 1.56 times with 'every iteration' "
+        "(doc/benchmarks.md, 'reproducible').");
       prm.declare_entry("Linear solver tolerance",
                         "1e-12",
                         Patterns::Double(0),

@@ -43,7 +43,8 @@ main(int argc, char *argv[])
   const bool root      = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const unsigned int K = 12;
 
-  const auto scenes = restart_scenes();
+  const auto                     scenes = restart_scenes();
+  std::vector<mpmcd::Statistics> references;
   for (unsigned int s = 0; s < scenes.size(); ++s)
     {
       const auto       &scene = scenes[s];
@@ -51,6 +52,7 @@ main(int argc, char *argv[])
       deallog << scene.name << ", " << n_ranks << " rank(s):" << std::endl;
       const mpmcd::Statistics reference =
         run_in_one_piece(scene, tag + "-whole", K, MPI_COMM_WORLD);
+      references.push_back(reference);
 
       run_first_part(scene, tag + "-split", K / 2, MPI_COMM_WORLD);
       const mpmcd::Statistics restarted =
@@ -106,6 +108,21 @@ main(int argc, char *argv[])
             tolerance);
         }
     }
+
+  // The first scene with exact sums against the same with floating-point
+  // sums (the last one): they differ by the round-off of the floating-point
+  // sums, which grows most in a spin at its onset (measured: 1.3e-10 of
+  // body 3's spin of 0.004 rad/s in step 7, every other column below 6e-11).
+  {
+    std::string  worst;
+    bool         same_newton;
+    const double difference = compare_statistics(references.front(),
+                                                 references.back(),
+                                                 worst,
+                                                 same_newton);
+    check("Exact sums agree with floating-point sums to a relative 1e-9",
+          difference <= 1e-9 && same_newton);
+  }
 
   // Refusals. The checkpoint of the first scene's split run is at step 6.
   const auto       &scene     = scenes[0];

@@ -14,7 +14,7 @@
 // node in another order over the ranks, and the spin in the first step of
 // contact differs by a relative 4.4e-12 (logged below when above 1e-12).
 // With 'Solver/Reproducible sums' (exact sums) the two runs are the same
-// bits.
+// bits, and they agree with the floating-point runs to a relative 1e-10.
 
 #include <mpmcd/body/point_properties.h>
 
@@ -116,8 +116,14 @@ main(int argc, char *argv[])
   if (difference > 1e-12)
     deallog << "  above 1e-12: " << worst << std::endl;
   {
-    const Run exact_by_cells  = run("0", "run_by_cells_exact", true);
-    const Run exact_by_weight = run("1.1", "run_by_weight_exact", true);
+    const Run    exact_by_cells  = run("0", "run_by_cells_exact", true);
+    const Run    exact_by_weight = run("1.1", "run_by_weight_exact", true);
+    std::string  exact_worst     = "none";
+    const double exact_against_floating_point = mpmcd_tests::compare_statistics(
+      by_cells.statistics, exact_by_cells.statistics, exact_worst, same_newton);
+    mpmcd_tests::check(
+      "Exact sums agree with floating-point sums to a relative 1e-10",
+      exact_against_floating_point <= 1e-10 && same_newton);
     mpmcd_tests::check(
       "With exact sums: repartitioned in mid-run, and the statistics the same "
       "bits as without repartitions",

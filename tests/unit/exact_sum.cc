@@ -6,7 +6,7 @@
 //    in 20 random orders, and equals the sum in long double (80 bits, with
 //    Kahan compensation) to 1e-15 of the sum of the terms' sizes;
 //  * a term below the quantum (2^-96 of the bound) is dropped, a term
-//    above the bound still counts;
+//    above the bound still counts, a bound of 0 (all terms 0) is safe;
 //  * on two ranks, the terms split between them (in 3 different ways) give
 //    the same bits as all terms on one rank, for ExactSum and for
 //    sum_terms_exactly (bounds from the largest term on any rank).
@@ -129,6 +129,13 @@ main(int argc, char *argv[])
           sum.value(0) == 1.);
     check("terms above the bound 1 still count: 1e6 + 1",
           sum.value(1) == 1e6 + 1);
+
+    mpmcd::ExactSum zero;
+    zero.reinit(2, 0.);
+    zero.add(0, 0.);
+    zero.add(1, 1e-280);
+    check("a bound of 0: a sum of zeros is 0, a tiny term still counts",
+          zero.value(0) == 0. && zero.value(1) == 1e-280);
   }
 
   if (n_ranks > 1)

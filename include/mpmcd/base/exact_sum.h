@@ -33,8 +33,8 @@ namespace mpmcd
   public:
     /**
      * Size the sums for the bounds @p bounds (one per entry, each the same
-     * on every rank) and set them to zero. A bound of zero or less is taken
-     * as the smallest normal number.
+     * on every rank) and set them to zero. A bound of zero (all terms zero)
+     * or below 2^-900 is taken as 2^-900.
      */
     void
     reinit(const std::vector<double> &bounds);
