@@ -12,7 +12,7 @@ Runs, one at a time, serial, all with the paper's Newton tolerances
     update in FIXED_MODES;
   - "adaptive": 'Time/Adaptive' = true from 1e-7 s, growing by the scene's
     factor after quick Newton convergence, for each 'Maximum time step' in
-    MAX_STEPS (and the default 'Tangent update').
+    MAX_STEPS and each tangent update in ADAPTIVE_MODES.
 
 The error of phi(sigma): sigma is the stress on the top wall (column
 top_stress), which jumps with the impacts and is not monotonic in time. A
@@ -44,17 +44,18 @@ PHI_TARGET = 0.95
 PHI_LO = 0.85
 SIGMA_LEVELS = 25
 FIXED_MODES = ["every iteration", "when needed"]
-MAX_STEPS = [2e-6, 5e-6]
+MAX_STEPS = [2e-6, 2.5e-6, 3e-6, 5e-6]
+ADAPTIVE_MODES = ["every iteration", "when needed"]
 TARGET_SPEEDUP = 20
 TARGET_ERROR = 0.01
 QUICK = {"END_TIME": 3e-5, "FIXED_MODES": ["when needed"],
-         "MAX_STEPS": [2e-6]}
+         "MAX_STEPS": [2e-6], "ADAPTIVE_MODES": ["when needed"]}
 
 CSV_COLUMNS = ["group", "mode", "max_dt", "status", "message", "wall_s",
                "cpu_s", "steps", "newton_mean", "newton_max", "sweeps_mean",
                "dofs_mean", "phi_end", "eps_end", "t_phi", "wall_to_phi",
                "energy_excess_end", "energy_excess_max",
-               "error", "speedup", "step_compute_s", "load", "exe_time",
+               "error", "speedup", "speedup_kept", "step_compute_s", "load", "exe_time",
                "settings"]
 
 
@@ -68,7 +69,7 @@ def make_run(group, end_time, mode="every iteration", max_dt=None):
     else:
         sets += [("Time/Time step", "1e-7"), ("Time/Adaptive", "true"),
                  ("Time/Maximum time step", "%.6g" % max_dt)]
-        name = "adaptive_max%g" % max_dt
+        name = "adaptive_%s_max%g" % (mode.split()[0], max_dt)
     params = {"mode": mode, "max_dt": max_dt if max_dt else float("nan")}
     return bl.Run(name, SCENE, sets, params, group)
 
@@ -115,23 +116,26 @@ def finish(rec):
         e = rec["stats"]["energy_excess"]
         rec["energy_excess_end"] = float(e[-1])
         rec["energy_excess_max"] = float(np.max(e))
-    rec["error"] = rec["speedup"] = float("nan")
+    rec["error"] = rec["speedup"] = rec["speedup_kept"] = float("nan")
     return rec
 
 
 def main(ctx):
     end_time, fixed_modes, max_steps = END_TIME, FIXED_MODES, MAX_STEPS
+    adaptive_modes = ADAPTIVE_MODES
     if ctx.quick:
         end_time = QUICK["END_TIME"]
         fixed_modes, max_steps = QUICK["FIXED_MODES"], QUICK["MAX_STEPS"]
+        adaptive_modes = QUICK["ADAPTIVE_MODES"]
     runner = ctx.runner(NAME)
-    runner.expected = len(fixed_modes) + len(max_steps)
+    runner.expected = len(fixed_modes) + len(max_steps) * len(adaptive_modes)
     records = []
     for mode in fixed_modes:
         records.append(finish(runner.run(make_run("fixed", end_time, mode))))
-    for m in max_steps:
-        records.append(finish(runner.run(make_run("adaptive", end_time,
-                                                  max_dt=m))))
+    for mode in adaptive_modes:
+        for m in max_steps:
+            records.append(finish(runner.run(make_run(
+                "adaptive", end_time, mode, max_dt=m))))
     ref = next((r for r in records if r["group"] == "fixed"
                 and r["status"] == "ok"), None)
     levels = None
@@ -150,6 +154,10 @@ def main(ctx):
             r["error"] = float(np.nanmax(np.abs(phi / phi_ref - 1))) \
                 if np.any(np.isfinite(phi)) else float("nan")
             r["speedup"] = ref["wall_s"] / r["wall_s"]
+            fast = [f for f in records if f["group"] == "fixed"
+                    and f["mode"] == "when needed" and f["status"] == "ok"]
+            r["speedup_kept"] = fast[0]["wall_s"] / r["wall_s"] if fast \
+                else float("nan")
     ctx.n_runs[NAME] = len(records)
     bl.write_csv(ctx.results_csv(NAME), records, CSV_COLUMNS)
     fig = make_figure(ctx, records, levels)
@@ -167,7 +175,8 @@ def make_figure(ctx, records, levels):
         st = r["stats"]
         s = np.maximum.accumulate(st["top_stress"])
         label = ("fixed 0.1 us, %s" % r["mode"] if r["group"] == "fixed"
-                 else "adaptive, max %g us" % (r["max_dt"] * 1e6))
+                 else "adaptive, max %g us, %s" % (r["max_dt"] * 1e6,
+                                                   r["mode"]))
         ax.semilogx(np.maximum(s, 1.0), st["packing_fraction"],
                     "-", color="C%d" % k, label=label)
     if levels is not None:
@@ -195,17 +204,22 @@ def report(ctx, records, ref, levels, fig, end_time):
         "tolerances %s, serial, to t = %s s: at the paper's fixed step "
         "0.1 us (`Tangent update` = %s) and on adaptive steps from 0.1 us "
         "(`Time/Adaptive`, the scene's growth and cut factors and "
-        "displacement limit; `Maximum time step` = %s us). The error of "
+        "displacement limit; `Maximum time step` = %s us; `Tangent "
+        "update` = %s). The error of "
         "phi(sigma): phi where the top-wall stress first reaches sigma, at "
         "%d stresses log-spaced between those the fixed run (Newton's "
         "method) first reaches at phi = %g and %g, against that run's: the "
         "largest relative difference. The speed-up: the fixed run's wall "
-        "time (setup included) over the run's." % (
+        "time (setup included) over the run's, against the fixed run with "
+        "Newton's method and with `when needed`." % (
             ", ".join("`%s` = %s" % kv for kv in PAPER), fmt(end_time),
             " and ".join("`%s`" % m for m in sorted(
                 {r["mode"] for r in records if r["group"] == "fixed"})),
-            ", ".join("%g" % (r["max_dt"] * 1e6) for r in records
-                      if r["group"] == "adaptive"),
+            ", ".join("%g" % m for m in sorted(
+                {r["max_dt"] * 1e6 for r in records
+                 if r["group"] == "adaptive"})),
+            " and ".join("`%s`" % m for m in sorted(
+                {r["mode"] for r in records if r["group"] == "adaptive"})),
             SIGMA_LEVELS, PHI_LO, PHI_TARGET), "",
         "Every run sets `Contact/Overlap recovery speed` = 0.5 m/s. "
         "Without it (the default, no limit) the fixed 0.1 us runs stop on "
@@ -237,12 +251,15 @@ def report(ctx, records, ref, levels, fig, end_time):
             fmt(r["phi_end"], 4), fmt(r["t_phi"]),
             fmt(r["energy_excess_max"]),
             pct(r["error"], 2) if math.isfinite(r["error"]) else "-",
-            fmt(r["speedup"]) if math.isfinite(r["speedup"]) else "-"])
+            fmt(r["speedup"]) if math.isfinite(r["speedup"]) else "-",
+            fmt(r["speedup_kept"]) if math.isfinite(r["speedup_kept"])
+            else "-"])
     lines += [bl.markdown_table(
         ["steps", "tangent update", "status", "steps", "Newton/step",
          "wall", "phi at the end", "t where phi = 0.95 [s]",
          "largest energy_excess",
-         "phi(sigma) error", "speed-up against fixed (Newton)"], rows), ""]
+         "phi(sigma) error", "speed-up against fixed (Newton)",
+         "speed-up against fixed (when needed)"], rows), ""]
     good = [r for r in records if r["group"] == "adaptive"
             and r["status"] == "ok" and math.isfinite(r["speedup"])]
     if good and ref is not None:
@@ -254,8 +271,10 @@ def report(ctx, records, ref, levels, fig, end_time):
         lines += ["### The target", "", bl.markdown_table(
             ["target", "measured", "target value", ""],
             [["wall time to phi = 0.95, fixed 0.1 us steps over adaptive",
-              "%.3g (adaptive, max %g us; phi(sigma) within %s)" % (
-                  best["speedup"], best["max_dt"] * 1e6, pct(best["error"], 2)),
+              "%.3g (adaptive, max %g us, %s; phi(sigma) within %s; "
+              "%.3g against the fixed step with 'when needed')" % (
+                  best["speedup"], best["max_dt"] * 1e6, best["mode"],
+                  pct(best["error"], 2), best["speedup_kept"]),
               ">= %d with phi(sigma) within %s" % (TARGET_SPEEDUP,
                                                    pct(TARGET_ERROR, 1)),
               "**met**" if met else "**not met**"]]), ""]
