@@ -45,8 +45,8 @@ DOC_FILE = os.path.join(TOP, "doc", "benchmarks.md")
 FIGURE_DIR = os.path.join(TOP, "doc", "benchmarks")
 
 # The order of the sections in doc/benchmarks.md.
-SECTION_ORDER = ["hertz", "rolling", "compaction", "cost", "adaptive",
-                 "scaling", "reproducible"]
+SECTION_ORDER = ["hertz", "plates", "rolling", "compaction", "cost",
+                 "adaptive", "scaling", "reproducible"]
 
 # The TimerOutput sections of mpmcd, in the order of a step.
 TIMER_SECTIONS = ["1 transfer to grid", "2 contact detection",
