@@ -675,6 +675,15 @@ namespace mpmcd
     assemble_tangents_exactly();
 
     /**
+     * A point's material state for the step: its stress and deformation
+     * gradient at the start of the step (from its properties @p props) and
+     * the displacement gradient @p grad_u of the current iterate.
+     */
+    MaterialState<dim>
+    point_state(const ArrayView<const double> &props,
+                const Tensor<2, dim>          &grad_u) const;
+
+    /**
      * How far body @p b's mass term has moved from its kept factorisation:
      * max_i 4/dt^2 |m_i - m_i,factorised| / K_ii,factorised (infinity
      * without one).

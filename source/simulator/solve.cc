@@ -340,17 +340,8 @@ namespace mpmcd
               for (unsigned int e = 0; e < dim; ++e)
                 grad_u[d][e] += u * c.gradients[v][e];
             }
-        MaterialState<dim> state;
-        state.displacement_gradient = grad_u;
-        for (unsigned int k = 0;
-             k < SymmetricTensor<2, dim>::n_independent_components;
-             ++k)
-          state.old_stress.access_raw_entry(k) = props[P::stress + k];
-        for (unsigned int d = 0; d < dim; ++d)
-          for (unsigned int e = 0; e < dim; ++e)
-            state.old_deformation_gradient[d][e] =
-              props[P::deformation_gradient + d * dim + e];
-        c.displacement_gradient = grad_u;
+        const MaterialState<dim> state = point_state(props, grad_u);
+        c.displacement_gradient        = grad_u;
         const double J_step =
           determinant(unit_symmetric_tensor<dim>() + grad_u);
         AssertThrow(J_step > 0 && std::isfinite(J_step),
@@ -546,16 +537,8 @@ namespace mpmcd
         BodyField<dim>    &field = fields[c.body];
         const auto         props = particle.get_properties();
 
-        MaterialState<dim> state;
-        state.displacement_gradient = c.displacement_gradient;
-        for (unsigned int k = 0;
-             k < SymmetricTensor<2, dim>::n_independent_components;
-             ++k)
-          state.old_stress.access_raw_entry(k) = props[P::stress + k];
-        for (unsigned int d = 0; d < dim; ++d)
-          for (unsigned int e = 0; e < dim; ++e)
-            state.old_deformation_gradient[d][e] =
-              props[P::deformation_gradient + d * dim + e];
+        const MaterialState<dim> state =
+          point_state(props, c.displacement_gradient);
         const Tensor<4, dim> C =
           parameters.bodies[c.body].material->step_tangent(state);
         const double V = props[P::volume];
@@ -669,17 +652,9 @@ namespace mpmcd
         const PointCache<dim> &c = cache[particle.get_local_index()];
         if (fields[c.body].factorised)
           continue;
-        const auto         props = particle.get_properties();
-        MaterialState<dim> state;
-        state.displacement_gradient = c.displacement_gradient;
-        for (unsigned int k = 0;
-             k < SymmetricTensor<2, dim>::n_independent_components;
-             ++k)
-          state.old_stress.access_raw_entry(k) = props[P::stress + k];
-        for (unsigned int d = 0; d < dim; ++d)
-          for (unsigned int e = 0; e < dim; ++e)
-            state.old_deformation_gradient[d][e] =
-              props[P::deformation_gradient + d * dim + e];
+        const auto               props = particle.get_properties();
+        const MaterialState<dim> state =
+          point_state(props, c.displacement_gradient);
         Tensor<4, dim> &C = point_tangents[particle.get_local_index()];
         C = parameters.bodies[c.body].material->step_tangent(state);
         double gradient = 0;
@@ -855,6 +830,27 @@ namespace mpmcd
     for (auto &vb : v)
       vb *= 2 / dt;
     return v;
+  }
+
+
+
+  template <int dim>
+  MaterialState<dim>
+  Simulator<dim>::point_state(const ArrayView<const double> &props,
+                              const Tensor<2, dim>          &grad_u) const
+  {
+    using P = PointProperty<dim>;
+    MaterialState<dim> state;
+    state.displacement_gradient = grad_u;
+    for (unsigned int k = 0;
+         k < SymmetricTensor<2, dim>::n_independent_components;
+         ++k)
+      state.old_stress.access_raw_entry(k) = props[P::stress + k];
+    for (unsigned int d = 0; d < dim; ++d)
+      for (unsigned int e = 0; e < dim; ++e)
+        state.old_deformation_gradient[d][e] =
+          props[P::deformation_gradient + d * dim + e];
+    return state;
   }
 
 

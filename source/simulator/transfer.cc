@@ -361,16 +361,7 @@ namespace mpmcd
               }
           }
 
-        MaterialState<dim> state;
-        state.displacement_gradient = grad_u;
-        for (unsigned int d = 0; d < dim; ++d)
-          for (unsigned int e = 0; e < dim; ++e)
-            state.old_deformation_gradient[d][e] =
-              props[P::deformation_gradient + d * dim + e];
-        for (unsigned int k = 0;
-             k < SymmetricTensor<2, dim>::n_independent_components;
-             ++k)
-          state.old_stress.access_raw_entry(k) = props[P::stress + k];
+        const MaterialState<dim>      state = point_state(props, grad_u);
         const SymmetricTensor<2, dim> stress =
           parameters.bodies[c.body].material->stress(state);
 
