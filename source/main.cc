@@ -4,6 +4,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ int
 main(int argc, char *argv[])
 {
   using namespace mpmcd;
+  // Started without mpirun, Open MPI spawns a daemon for the one process
+  // (about 0.2 s of every run); nothing here needs it. (Without effect under
+  // mpirun and for other MPI libraries; a value set by the user is kept.)
+  setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const bool                               root =
     dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;

@@ -651,6 +651,14 @@ namespace mpmcd
     largest_point_displacement() const;
 
     /**
+     * The largest displacement of an outline marker that moves with its
+     * body's nodes ('Contact/Outline motion = nodes') at the current
+     * iterate, and its body (infinity if one is not finite).
+     */
+    std::pair<unsigned int, double>
+    largest_marker_displacement() const;
+
+    /**
      * The tangent and its factorisation of every body that has none
      * (BodyField::factorised false) at the current iterate; returns how many
      * bodies were factorised.

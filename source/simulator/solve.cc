@@ -250,6 +250,24 @@ namespace mpmcd
                                   "the converged displacement inverts a "
                                   "material point. Reduce 'Time/Time step'.")));
 
+    // A marker that follows a node of little mass can be flung away while
+    // the points barely move; its outline would then be refined without
+    // end. Such a step fails here (and may be redone smaller).
+    {
+      const auto [body, moved] = largest_marker_displacement();
+      AssertThrow(moved < grid.cell_size(),
+                  ExcMessage(failure_message(
+                    0,
+                    "an outline marker of body " + std::to_string(body) +
+                      " would move " + format_number(moved) +
+                      " m in one step, more than the cell size " +
+                      format_number(grid.cell_size()) +
+                      " m: it follows nodes where the body has little mass "
+                      "(typically where a contact crosses a grid line). Set "
+                      "'Contact/Outline motion = points', or reduce "
+                      "'Time/Time step'.")));
+    }
+
     // Keep the forces for the next step's warm start.
     previous_forces.clear();
     for (unsigned int c = 0; c < contacts.size(); ++c)
@@ -280,6 +298,38 @@ namespace mpmcd
                                                   std::numeric_limits<double>::infinity();
       }
     return Utilities::MPI::max(largest, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  std::pair<unsigned int, double>
+  Simulator<dim>::largest_marker_displacement() const
+  {
+    // The outlines are moved on every rank alike: no exchange.
+    std::pair<unsigned int, double>              largest(0, 0.);
+    std::vector<std::pair<unsigned int, double>> weights;
+    for (unsigned int b = 0; b < outlines.size(); ++b)
+      {
+        if (is_rigid(b) || outlines[b].has_anchors())
+          continue;
+        const Vector<double> &u = fields[b].displacement;
+        for (const auto &marker : outlines[b].markers())
+          {
+            interpolation_weights(b, marker, weights);
+            Tensor<1, dim> v;
+            for (const auto &[k, w] : weights)
+              for (unsigned int d = 0; d < dim; ++d)
+                v[d] += w * u[k * dim + d];
+            const double norm = v.norm();
+            if (!(norm <= largest.second))
+              largest = {b,
+                         std::isfinite(norm) ?
+                           norm :
+                           std::numeric_limits<double>::infinity()};
+          }
+      }
+    return largest;
   }
 
 
@@ -477,13 +527,15 @@ namespace mpmcd
           ;
         else if (parameters.linear_solver != "cg-amg")
           {
-            // A band Cholesky where its cost n kd^2 stays small (about
-            // 10 ms), and a symmetric positive definite tangent; sparse LU
-            // otherwise.
+            // A band Cholesky for a symmetric positive definite tangent
+            // while its cost n kd^2 stays below about a second; sparse LU
+            // otherwise. (With Debian's reference BLAS, UMFPACK was slower
+            // at every size measured, up to 10686 dofs: 1.9x in the
+            // factorisation, 18x in the contact compliance's solves.)
             const double n  = field.dofs.n_dofs();
             const double kd = BandCholesky::half_bandwidth(*field.matrix);
             if (parameters.linear_solver == "direct" &&
-                n * (kd + 1) * (kd + 1) <= 2.5e7)
+                n * (kd + 1) * (kd + 1) <= 2e9)
               {
                 field.band = std::make_unique<BandCholesky>();
                 if (!field.band->factorize(*field.matrix))
