@@ -252,7 +252,9 @@ namespace mpmcd
     sum.values(buffer);
 
     // The body force at the end of the step, where the residual is taken.
-    const Tensor<1, dim> gravity = parameters.gravity_at(time + dt);
+    // (None without gravity: external_force was zeroed with its size.)
+    const Tensor<1, dim> gravity     = parameters.gravity_at(time + dt);
+    const bool           has_gravity = gravity.norm_square() > 0;
     for (unsigned int b = 0; b < n; ++b)
       {
         BodyField<dim>    &field = fields[b];
@@ -267,7 +269,8 @@ namespace mpmcd
                 field.velocity[i]     = base[nd + i] / m;
                 field.acceleration[i] = base[2 * nd + i] / m;
               }
-            field.external_force[i] = m * gravity[i % dim];
+            if (has_gravity)
+              field.external_force[i] = m * gravity[i % dim];
             field.mass_gradient[i]  = base[3 * nd + i];
           }
       }
