@@ -2,22 +2,24 @@
 // disk-between-plates benchmark.
 //
 // What is computed: the force per unit thickness F(d) on one of two rigid,
-// frictionless, parallel plates that compress a 2D disk of radius
-// R = 5e-4 m (centre at the origin) quasi-statically; the plates sit at
-// y = +-(R - d), so each plate approaches the centre by d and the plates
-// approach each other by 2 d, for 0 <= d <= 0.2 R (50 load steps, 0.001 R
-// apart up to 0.01 R, then 0.0025 R up to 0.02 R, then 0.005 R). The
-// material is mpmcd's compressible neo-Hookean law (mpmcd::NeoHookean) in
-// plane strain (F_33 = 1): W = mu/2 (tr(F^T F) - 3) - mu ln J
-// + lambda/2 (ln J)^2, P = mu (F - F^{-T}) + lambda ln J F^{-T}, with
-// E = 1e7 Pa and nu = 0.45.
+// parallel plates that compress a 2D disk of radius R = 5e-4 m (centre at
+// the origin) quasi-statically; the plates sit at y = +-(R - d), so each
+// plate approaches the centre by d and the plates approach each other by
+// 2 d, for 0 <= d <= 0.2 R (50 load steps, 0.001 R apart up to 0.01 R, then
+// 0.0025 R up to 0.02 R, then 0.005 R). The material is mpmcd's
+// compressible neo-Hookean law (mpmcd::NeoHookean) in plane strain
+// (F_33 = 1): W = mu/2 (tr(F^T F) - 3) - mu ln J + lambda/2 (ln J)^2,
+// P = mu (F - F^{-T}) + lambda ln J F^{-T}, with E = 1e7 Pa and nu = 0.45.
+// Two contact laws: frictionless plates (the default, the benchmark's
+// reference) and stick (full adhesion, the mu -> infinity limit of Coulomb
+// friction: a node in contact does not slide along the plate).
 //
 // How: total Lagrangian finite strain, no inertia, on the quarter disk
 // x >= 0, y >= 0 of GridGenerator::quarter_hyper_ball (spherical manifold on
 // the arc, transfinite interpolation inside) with FE_Q(2)^2 on a MappingQ(2),
-// u_x = 0 on x = 0 and u_y = 0 on y = 0. The top plate's frictionless,
-// unilateral constraint y_0 + u_y <= R - d on the nodes of the arc is solved
-// by a primal-dual active set method combined with Newton's method and the
+// u_x = 0 on x = 0 and u_y = 0 on y = 0. The top plate's unilateral
+// constraint y_0 + u_y <= R - d on the nodes of the arc is solved by a
+// primal-dual active set method combined with Newton's method and the
 // consistent (material + geometric) tangent, in the spirit of deal.II's
 // step-41 and step-42: AffineConstraints move the y displacement of the
 // active nodes onto the plate within a Newton update (so that the mesh
@@ -31,23 +33,68 @@
 // whose factorization also preconditions CG for the later Newton iterations
 // of a step.
 //
+// Stick: an active node's x displacement is held as well, at its value u_x^n
+// at the end of the last converged load step n; the release criterion is
+// the same (a tensile normal reaction releases the node, which is then free
+// in x again), and the tangential nodal reaction is unbounded. This is the
+// incremental (backward Euler) no-slip condition u_x^{n+1} - u_x^n = 0 of
+// computational friction: a node that stays in contact keeps u_x^n, which is
+// its value at the step where it entered, and a node that enters the contact
+// in step n + 1 (it was inactive at step n) is held at u_x^n, its position
+// at the end of the last step in which it was free. The other option, the x
+// of the Newton / active set iterate at which the node was activated, is
+// not used: that iterate is not an equilibrium state (it may be the
+// extrapolated predictor or a half-converged Newton iterate), so the anchor,
+// and F, would depend on the solver's path, and a node released and
+// activated again within a step would move. With u_x^n, the anchor is a
+// function of the converged states alone, the node does not move
+// tangentially while it is in contact (the stick reactions do no work, so
+// the plates' work still equals the strain energy), and its error, the
+// slip of the node between step n and its touch-down, vanishes with the load
+// step. At the edge of the contact zone, the anchor can make the discrete
+// problem have no consistent active set: a node that is tensile when it is
+// held and penetrates the plate when it is free (the active set cycles). In
+// stick (and only there) such a cycle is resolved by keeping every node that
+// is active in some set of the cycle active, with the set fixed for the rest
+// of the step; the node then stays stuck with a small tensile reaction. The
+// number of such steps and the largest tensile reaction and penetration that
+// the converged steps leave are printed per level. The node at (0, R) is
+// held in x by the symmetry already; its x reaction is the symmetry line's,
+// not friction, and it is left out of the friction coefficient that stick
+// needs, needed_mu = max |f_x| / |f_y| over the other active nodes (f the
+// nodal reaction), which is printed per load step of the finest level with
+// the contact half-width, the plate's x force (checked against the x
+// reaction of the line x = 0) and the same maximum over the active nodes
+// inside 0.9 x the half-width. needed_mu is mostly attained at the outermost
+// active node, whose normal reaction is small and depends on how far the
+// node has been pushed in since it touched down: it jumps from step to step
+// and is a property of the mesh and the load steps, not a converged quantity
+// (in the continuum, a slip zone at the contact edge is expected for every
+// finite friction coefficient, cf. Spence's analysis of Hertz contact with
+// finite friction, 1975); the inner maximum is the smoother measure.
+//
 // Mesh levels: level l refines the three cells of quarter_hyper_ball
 // globally l - 1 times, then twice near the top point (0, R) and three times
 // in the layer of cells along the contact zone of the arc (x < 0.6 R), so
 // that each level halves the cell sizes everywhere. The finest level is the
 // reference; the change of F from level to level shows the convergence.
 // F / ((pi/4) E* d) at d = 0.005 R and 0.01 R is printed against Johnson's
-// 2D law as a sanity check (not asserted).
+// 2D (frictionless) law as a sanity check (not asserted).
 //
 // Build: cmake -S tests/performance/reference -B <build dir>
 //          -DCMAKE_BUILD_TYPE=Release && make -C <build dir> -j2
-// Run:   plates_fem [n_levels [output_directory]]
+// Run:   plates_fem [n_levels [output_directory [frictionless|stick]]]
 //   n_levels (default 6, about 3.5 minutes on one core): the levels
-//   1, ..., n_levels are computed; output_directory (default .) receives
-//   plates_fem.csv (d_over_R, d, force_per_thickness of the finest level)
-//   and plates_fem_convergence.csv (level, n_dofs, F at d = 0.05 R, 0.1 R,
-//   0.2 R). The repository's results come from
+//   1, ..., n_levels are computed; output_directory (default .) receives,
+//   for the frictionless law (the default), plates_fem.csv (d_over_R, d,
+//   force_per_thickness of the finest level) and plates_fem_convergence.csv
+//   (level, n_dofs, F at d = 0.05 R, 0.1 R, 0.2 R); for stick,
+//   plates_fem_stick.csv (the same columns and needed_mu, the friction
+//   coefficient that stick needs on the finest level, 0 where no node but
+//   the one at (0, R) is in contact) and plates_fem_stick_convergence.csv.
+//   The repository's results come from
 //     plates_fem 6 tests/performance/results
+//     plates_fem 6 tests/performance/results stick
 // If Newton's method or the active set does not converge (or a cell stays
 // inverted), the program prints the load step and the residuals and exits
 // with code 1.
@@ -151,6 +198,37 @@ namespace plates_fem
      */
     constexpr types::boundary_id symmetry_y = 2;
   } // namespace boundary
+
+
+
+  /**
+   * The contact law of the plates.
+   */
+  enum class ContactLaw
+  {
+    /**
+     * Frictionless: an active node is held in y on the plate and is free in
+     * x.
+     */
+    frictionless,
+
+    /**
+     * Stick (full adhesion): an active node is held in y on the plate and
+     * in x at its x displacement of the last converged load step.
+     */
+    stick
+  };
+
+
+
+  /**
+   * The name of @p law on the command line and in the output files.
+   */
+  std::string
+  name(const ContactLaw law)
+  {
+    return law == ContactLaw::stick ? "stick" : "frictionless";
+  }
 
 
 
@@ -380,6 +458,53 @@ namespace plates_fem
     double last_active_x = 0, first_inactive_x = 0;
 
     /**
+     * The friction coefficient that stick needs: the largest
+     * |tangential| / |normal| nodal reaction over the active nodes that are
+     * free in x without contact (all but the one at (0, R)); 0 if there is
+     * none, and 0 for frictionless plates.
+     */
+    double needed_mu = 0;
+
+    /**
+     * The current x of the node where needed_mu is attained.
+     */
+    double needed_mu_x = 0;
+
+    /**
+     * needed_mu over the active nodes inside 0.9 x last_active_x only: away
+     * from the edge of the contact zone, where the normal reaction falls to
+     * zero.
+     */
+    double needed_mu_inner = 0;
+
+    /**
+     * The tangential (x) force of the plate on the quarter model, the sum of
+     * the x reactions of the active nodes free in x without contact (zero
+     * for frictionless plates; the two halves of the contact zone cancel).
+     */
+    double tangential_force = 0;
+
+    /**
+     * The x reaction of the symmetry line x = 0, which balances
+     * tangential_force at equilibrium: a check.
+     */
+    double force_x_from_symmetry_line = 0;
+
+    /**
+     * Stick: whether the active set cycled and was resolved by keeping the
+     * cycle's nodes active.
+     */
+    bool cycle_resolved = false;
+
+    /**
+     * The largest tensile normal reaction of an active node (0 if none is
+     * tensile) and the largest penetration of an inactive node into the
+     * plate (0 if none penetrates): the violations of the contact
+     * conditions that the converged step leaves.
+     */
+    double max_tension = 0, max_penetration = 0;
+
+    /**
      * The number of Newton iterations of the step.
      */
     unsigned int newton_iterations = 0;
@@ -537,9 +662,9 @@ namespace plates_fem
   {
   public:
     /**
-     * The problem on the mesh of @p plan.
+     * The problem on the mesh of @p plan with the contact law @p law.
      */
-    explicit PlatesProblem(const RefinementPlan &plan);
+    PlatesProblem(const RefinementPlan &plan, const ContactLaw law);
 
     /**
      * Solve the load steps d = @p d_over_R * R in order and return their
@@ -591,7 +716,8 @@ namespace plates_fem
      * Fill @p c with the constraints of a Newton update at the plate
      * displacement @p d: hanging nodes, the symmetry conditions and, on the
      * active contact nodes, the y update that puts the node on the plate
-     * from the current solution (zero if @p homogeneous).
+     * from the current solution and, for stick, the x update that puts it at
+     * its anchor stick_x (both zero if @p homogeneous).
      */
     void
     make_constraints(const double               d,
@@ -621,13 +747,14 @@ namespace plates_fem
      * Newton's method within the active set iteration for load step
      * @p step, plate displacement @p d, from the current solution (the
      * predictor) and active set; @p last_converged is the solution of the
-     * previous step.
+     * previous step (for stick, the active nodes' x anchors).
      */
     StepResult
     solve_step(const unsigned int    step,
                const double          d,
                const Vector<double> &last_converged);
 
+    const ContactLaw      law;
     Triangulation<dim>    triangulation;
     MappingQCache<dim>    mapping;
     const FESystem<dim>   fe;
@@ -687,6 +814,24 @@ namespace plates_fem
     std::vector<bool>                    active;
 
     /**
+     * Whether the x dof of each contact node is free without contact (all
+     * but the node at (0, R), which the symmetry holds).
+     */
+    std::vector<bool> contact_x_free;
+
+    /**
+     * Stick: the x displacement at which each contact node is held while it
+     * is active, its x displacement at the end of the last converged load
+     * step.
+     */
+    std::vector<double> stick_x;
+
+    /**
+     * The x dofs of the symmetry line x = 0.
+     */
+    std::vector<types::global_dof_index> symmetry_x_dofs;
+
+    /**
      * The y dofs of the symmetry line y = 0.
      */
     std::vector<types::global_dof_index> symmetry_y_dofs;
@@ -694,8 +839,9 @@ namespace plates_fem
 
 
 
-  PlatesProblem::PlatesProblem(const RefinementPlan &plan)
-    : mapping(2)
+  PlatesProblem::PlatesProblem(const RefinementPlan &plan, const ContactLaw law)
+    : law(law)
+    , mapping(2)
     , fe(FE_Q<dim>(2), dim)
     , dof_handler(triangulation)
     , material(physics::youngs_modulus, physics::poisson_ratio)
@@ -778,7 +924,8 @@ namespace plates_fem
     // Pair the x and y dofs of each node on the arc (and collect the y dofs
     // on y = 0) face by face.
     std::map<types::global_dof_index, types::global_dof_index> y_to_x;
-    std::vector<bool> on_symmetry_y(dof_handler.n_dofs(), false);
+    std::vector<bool> on_symmetry_y(dof_handler.n_dofs(), false),
+      on_symmetry_x(dof_handler.n_dofs(), false);
     std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
     for (const auto &cell : dof_handler.active_cell_iterators())
       for (const auto &face : cell->face_iterators())
@@ -790,6 +937,12 @@ namespace plates_fem
                 for (unsigned int i = 0; i < face_dofs.size(); ++i)
                   if (fe.face_system_to_component_index(i).first == 1)
                     on_symmetry_y[face_dofs[i]] = true;
+              }
+            else if (face->boundary_id() == boundary::symmetry_x)
+              {
+                for (unsigned int i = 0; i < face_dofs.size(); ++i)
+                  if (fe.face_system_to_component_index(i).first == 0)
+                    on_symmetry_x[face_dofs[i]] = true;
               }
             else if (face->boundary_id() == boundary::arc)
               {
@@ -809,19 +962,27 @@ namespace plates_fem
     contact_y_dofs.clear();
     contact_x_dofs.clear();
     contact_points.clear();
+    contact_x_free.clear();
     for (const auto &pair : y_to_x)
       if (!base.is_constrained(pair.first))
         {
           contact_y_dofs.push_back(pair.first);
           contact_x_dofs.push_back(pair.second);
           contact_points.push_back(support_points[pair.first]);
+          contact_x_free.push_back(!base.is_constrained(pair.second));
         }
     active.assign(contact_y_dofs.size(), false);
+    stick_x.assign(contact_y_dofs.size(), 0.);
 
     symmetry_y_dofs.clear();
+    symmetry_x_dofs.clear();
     for (types::global_dof_index i = 0; i < dof_handler.n_dofs(); ++i)
-      if (on_symmetry_y[i])
-        symmetry_y_dofs.push_back(i);
+      {
+        if (on_symmetry_y[i])
+          symmetry_y_dofs.push_back(i);
+        if (on_symmetry_x[i])
+          symmetry_x_dofs.push_back(i);
+      }
 
     // Contact constraints only remove couplings: the pattern of the hanging
     // node constraints, with the constrained dofs kept, holds every matrix.
@@ -918,6 +1079,14 @@ namespace plates_fem
             c.set_inhomogeneity(i,
                                 physics::radius - d - contact_points[k][1] -
                                   solution[i]);
+          // Stick: and stay at the x anchor.
+          if (law == ContactLaw::stick && contact_x_free[k])
+            {
+              const types::global_dof_index j = contact_x_dofs[k];
+              c.add_line(j);
+              if (!homogeneous)
+                c.set_inhomogeneity(j, stick_x[k] - solution[j]);
+            }
         }
     c.close();
   }
@@ -1070,7 +1239,9 @@ namespace plates_fem
     // The active sets for which Newton converged in this step: meeting one
     // again is a cycle of the active set method.
     std::vector<std::vector<bool>> converged_sets;
-    std::vector<double>            residuals;
+    // Stick: the active set is kept fixed after a cycle (see below).
+    bool                frozen = false;
+    std::vector<double> residuals;
 
     const auto fail = [&](const std::string &why) {
       std::ostringstream message;
@@ -1082,6 +1253,12 @@ namespace plates_fem
         message << ' ' << r;
       throw SolverFailure(message.str());
     };
+
+    // Stick: an active node stays at its x of the last converged step (see
+    // the header comment).
+    if (law == ContactLaw::stick)
+      for (unsigned int k = 0; k < contact_y_dofs.size(); ++k)
+        stick_x[k] = last_converged[contact_x_dofs[k]];
 
     // The predictor's penetrating nodes start active.
     for (unsigned int k = 0; k < contact_y_dofs.size(); ++k)
@@ -1119,27 +1296,55 @@ namespace plates_fem
         residuals.push_back(residual);
         if (!std::isfinite(residual))
           fail("the residual is not finite");
+        // How far the active nodes are from where their constraints put them
+        // (on the plate and, for stick, at the x anchor).
         double off_plate = 0;
         for (unsigned int k = 0; k < contact_y_dofs.size(); ++k)
           if (active[k])
-            off_plate = std::max(off_plate,
-                                 std::abs(R - d - contact_points[k][1] -
-                                          solution[contact_y_dofs[k]]));
+            {
+              off_plate = std::max(off_plate,
+                                   std::abs(R - d - contact_points[k][1] -
+                                            solution[contact_y_dofs[k]]));
+              if (law == ContactLaw::stick && contact_x_free[k])
+                off_plate =
+                  std::max(off_plate,
+                           std::abs(stick_x[k] - solution[contact_x_dofs[k]]));
+            }
         const bool on_plate  = off_plate <= on_plate_tolerance;
         const bool converged = on_plate && residual <= tolerance;
 
         if (converged || (on_plate && residual <= early_tolerance &&
                           early_updates < max_early_updates))
           {
+            if (converged && frozen)
+              break;
             if (converged)
               {
-                if (std::find(converged_sets.begin(),
-                              converged_sets.end(),
-                              active) != converged_sets.end())
-                  fail("the active set cycles");
+                const auto repeated = std::find(converged_sets.begin(),
+                                                converged_sets.end(),
+                                                active);
+                if (repeated != converged_sets.end())
+                  {
+                    if (law != ContactLaw::stick)
+                      fail("the active set cycles");
+                    // Stick: a node can be tensile when held and penetrate
+                    // when free (its x anchor pulls it off the plate), so
+                    // that no active set is consistent. Keep every node
+                    // that is active somewhere in the cycle active and stop
+                    // updating the set: the node stays stuck with a small
+                    // tensile reaction, which is reported.
+                    for (auto set = repeated; set != converged_sets.end();
+                         ++set)
+                      for (unsigned int k = 0; k < contact_y_dofs.size(); ++k)
+                        if ((*set)[k])
+                          active[k] = true;
+                    frozen                = true;
+                    result.cycle_resolved = true;
+                    continue;
+                  }
                 converged_sets.push_back(active);
               }
-            if (update_active_set(d))
+            if (!frozen && update_active_set(d))
               {
                 ++result.active_set_changes;
                 if (!converged)
@@ -1183,10 +1388,42 @@ namespace plates_fem
           {
             ++result.n_active;
             result.last_active_x = std::max(result.last_active_x, x);
+            result.max_tension =
+              std::max(result.max_tension, internal_force[contact_y_dofs[k]]);
           }
         else
-          result.first_inactive_x = std::min(result.first_inactive_x, x);
+          {
+            result.first_inactive_x = std::min(result.first_inactive_x, x);
+            result.max_penetration =
+              std::max(result.max_penetration,
+                       contact_points[k][1] + solution[contact_y_dofs[k]] -
+                         (R - d));
+          }
       }
+
+    // The tangential reactions (stick) and the friction coefficient they
+    // need, over all active nodes and over those inside 0.9 x the contact
+    // half-width.
+    for (unsigned int k = 0; k < contact_y_dofs.size(); ++k)
+      if (active[k] && contact_x_free[k])
+        {
+          const double tangential = internal_force[contact_x_dofs[k]];
+          const double normal     = -internal_force[contact_y_dofs[k]];
+          const double x = contact_points[k][0] + solution[contact_x_dofs[k]];
+          result.tangential_force += tangential;
+          const double ratio = std::abs(tangential) / std::abs(normal);
+          if (law != ContactLaw::stick)
+            continue;
+          if (ratio > result.needed_mu)
+            {
+              result.needed_mu   = ratio;
+              result.needed_mu_x = x;
+            }
+          if (x <= 0.9 * result.last_active_x)
+            result.needed_mu_inner = std::max(result.needed_mu_inner, ratio);
+        }
+    for (const auto i : symmetry_x_dofs)
+      result.force_x_from_symmetry_line += internal_force[i];
     return result;
   }
 
@@ -1260,16 +1497,34 @@ main(int argc, char *argv[])
       dealii::MultithreadInfo::set_thread_limit(1);
       unsigned int n_levels   = 6;
       std::string  output_dir = ".";
+      ContactLaw   law        = ContactLaw::frictionless;
+      bool         known_law  = true;
       if (argc > 1)
         n_levels = std::stoul(argv[1]);
       if (argc > 2)
         output_dir = argv[2];
-      if (n_levels < 1 || argc > 3)
+      if (argc > 3)
+        {
+          const std::string mode = argv[3];
+          if (mode == name(ContactLaw::stick))
+            law = ContactLaw::stick;
+          else
+            known_law = mode == name(ContactLaw::frictionless);
+        }
+      if (n_levels < 1 || argc > 4 || !known_law)
         {
           std::cerr << "usage: " << argv[0]
-                    << " [n_levels >= 1 [output_directory]]" << std::endl;
+                    << " [n_levels >= 1 [output_directory "
+                       "[frictionless|stick]]]"
+                    << std::endl;
           return 1;
         }
+      // The output files: plates_fem.csv, plates_fem_convergence.csv for
+      // frictionless plates, plates_fem_stick*.csv for stick.
+      const std::string output_stem =
+        output_dir + "/plates_fem" +
+        (law == ContactLaw::stick ? "_" + name(law) : std::string());
+      std::cout << "contact law: " << name(law) << std::endl;
 
       const NeoHookeanPlaneStrain material(physics::youngs_modulus,
                                            physics::poisson_ratio);
@@ -1299,7 +1554,7 @@ main(int argc, char *argv[])
         {
           dealii::Timer        timer;
           const RefinementPlan plan = refinement_plan(level);
-          PlatesProblem        problem(plan);
+          PlatesProblem        problem(plan, law);
           std::cout << "level " << level << " (" << plan.n_global << " global, "
                     << plan.n_top << " top, " << plan.n_band
                     << " band refinements): " << problem.n_active_cells()
@@ -1308,18 +1563,30 @@ main(int argc, char *argv[])
                     << problem.contact_node_spacing() / R << " R" << std::endl;
           Level l{level, problem.n_dofs(), problem.run(steps)};
 
-          unsigned int newton = 0, changes = 0;
-          double       balance = 0, work = 0;
+          unsigned int newton = 0, changes = 0, cycles = 0;
+          double       balance = 0, balance_x = 0, work = 0, tension = 0,
+                 penetration = 0;
           for (unsigned int n = 0; n < l.results.size(); ++n)
             {
               const auto &r = l.results[n];
               newton += r.newton_iterations;
               changes += r.active_set_changes;
+              cycles += r.cycle_resolved;
+              tension     = std::max(tension, r.max_tension);
+              penetration = std::max(penetration, r.max_penetration);
               if (r.force > 0)
-                balance =
-                  std::max(balance,
-                           std::abs(r.force_from_symmetry_line - r.force) /
-                             r.force);
+                {
+                  balance =
+                    std::max(balance,
+                             std::abs(r.force_from_symmetry_line - r.force) /
+                               r.force);
+                  // Horizontal balance of the quarter: the plate's x force
+                  // against the reaction of x = 0 (F is the full disk's).
+                  balance_x = std::max(balance_x,
+                                       std::abs(r.force_x_from_symmetry_line +
+                                                r.tangential_force) /
+                                         (0.5 * r.force));
+                }
               // The work of the two plates, 2 int F dd (trapezoidal rule).
               if (n > 0)
                 work += (r.d - l.results[n - 1].d) *
@@ -1331,8 +1598,17 @@ main(int argc, char *argv[])
                     << " factorizations, " << solver.n_cg_iterations
                     << " CG iterations), " << changes << " active set changes\n"
                     << "  checks: max |F_symmetry_line / F - 1| = " << balance
+                    << ", max |x reactions of plate + x = 0| / (F / 2) = "
+                    << balance_x
                     << ", plates' work / strain energy - 1 at the end = "
                     << work / l.results.back().energy - 1 << std::endl;
+          if (law == ContactLaw::stick)
+            std::cout << "  stick: " << cycles
+                      << " load steps with a cycling active set (resolved by "
+                         "keeping the cycle's nodes active); largest tensile "
+                         "nodal reaction "
+                      << tension << " N/m, largest penetration "
+                      << penetration / R << " R" << std::endl;
           for (const double dR : table_d)
             {
               const StepResult &r = at(l.results, dR);
@@ -1350,11 +1626,19 @@ main(int argc, char *argv[])
 
       // The finest curve and the convergence table.
       const Level  &finest = levels.back();
-      std::ofstream curve(output_dir + "/plates_fem.csv");
-      curve << "d_over_R,d,force_per_thickness\n" << std::setprecision(10);
+      const bool    stick  = law == ContactLaw::stick;
+      std::ofstream curve(output_stem + ".csv");
+      curve << "d_over_R,d,force_per_thickness" << (stick ? ",needed_mu" : "")
+            << '\n'
+            << std::setprecision(10);
       for (const auto &r : finest.results)
-        curve << r.d / R << ',' << r.d << ',' << r.force << '\n';
-      std::ofstream table(output_dir + "/plates_fem_convergence.csv");
+        {
+          curve << r.d / R << ',' << r.d << ',' << r.force;
+          if (stick)
+            curve << ',' << r.needed_mu;
+          curve << '\n';
+        }
+      std::ofstream table(output_stem + "_convergence.csv");
       table << "level,n_dofs,F_0.05R,F_0.1R,F_0.2R\n" << std::setprecision(10);
       for (const auto &l : levels)
         {
@@ -1367,6 +1651,41 @@ main(int argc, char *argv[])
       table.close();
       if (!curve || !table)
         throw std::runtime_error("cannot write the CSV files in " + output_dir);
+
+      if (stick)
+        {
+          // Per load step of the finest level: the friction that stick needs
+          // and the contact zone.
+          std::cout
+            << "\nstick, level " << finest.level
+            << ": per load step F, the needed friction coefficient "
+               "max |f_x| / |f_y| over the active nodes (and the "
+               "node's current x) and over those inside 0.9 x the "
+               "half-width, the plate's x force on the half "
+               "x > 0 of the disk, and the contact half-width (between the "
+               "outermost active and innermost inactive node)\n"
+            << std::setw(8) << "d/R" << std::setw(12) << "F [N/m]"
+            << std::setw(7) << "active" << std::setw(11) << "needed_mu"
+            << std::setw(10) << "at x/R" << std::setw(10) << "inner"
+            << std::setw(13) << "F_x [N/m]" << std::setw(24) << "half-width / R"
+            << '\n';
+          for (const auto &r : finest.results)
+            {
+              std::ostringstream width;
+              width << std::fixed << std::setprecision(5) << '['
+                    << r.last_active_x / R << ", " << r.first_inactive_x / R
+                    << ']';
+              std::cout << std::fixed << std::setprecision(4) << std::setw(8)
+                        << r.d / R << std::setw(12) << r.force << std::setw(7)
+                        << r.n_active << std::setw(11) << r.needed_mu
+                        << std::setw(10) << r.needed_mu_x / R << std::setw(10)
+                        << r.needed_mu_inner << std::scientific
+                        << std::setprecision(3) << std::setw(13)
+                        << r.tangential_force << std::setw(24) << width.str()
+                        << '\n';
+            }
+          std::cout << std::defaultfloat << std::setprecision(6);
+        }
 
       std::cout << "\nF [N/m] on one plate per unit thickness, and its "
                    "relative change from the level before\n"
