@@ -651,12 +651,13 @@ namespace mpmcd
     largest_point_displacement() const;
 
     /**
-     * The largest displacement of an outline marker that moves with its
-     * body's nodes ('Contact/Outline motion = nodes') at the current
-     * iterate, and its body (infinity if one is not finite).
+     * The displacement of every outline marker that moves with its body's
+     * nodes ('Contact/Outline motion = nodes') at the current iterate, into
+     * marker_moves; returns the largest and its body (infinity if one is
+     * not finite).
      */
     std::pair<unsigned int, double>
-    largest_marker_displacement() const;
+    compute_marker_moves();
 
     /**
      * The tangent and its factorisation of every body that has none
@@ -1010,6 +1011,14 @@ namespace mpmcd
       Tensor<1, dim>          mass_moment;
       std::vector<Point<dim>> wall_points;
     } energy_balance;
+
+    /**
+     * Per body, the displacement of each outline marker over the step when
+     * the markers move with the nodes (empty otherwise): computed once at
+     * the converged iterate by compute_marker_moves(), applied by
+     * grid_to_particles().
+     */
+    std::vector<std::vector<Tensor<1, dim>>> marker_moves;
 
     std::vector<ContactPoint<dim>> contacts;
     ContactProblem                 contact_problem;

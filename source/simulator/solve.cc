@@ -254,7 +254,7 @@ namespace mpmcd
     // the points barely move; its outline would then be refined without
     // end. Such a step fails here (and may be redone smaller).
     {
-      const auto [body, moved] = largest_marker_displacement();
+      const auto [body, moved] = compute_marker_moves();
       AssertThrow(moved < grid.cell_size(),
                   ExcMessage(failure_message(
                     0,
@@ -304,13 +304,15 @@ namespace mpmcd
 
   template <int dim>
   std::pair<unsigned int, double>
-  Simulator<dim>::largest_marker_displacement() const
+  Simulator<dim>::compute_marker_moves()
   {
     // The outlines are moved on every rank alike: no exchange.
     std::pair<unsigned int, double>              largest(0, 0.);
     std::vector<std::pair<unsigned int, double>> weights;
+    marker_moves.resize(outlines.size());
     for (unsigned int b = 0; b < outlines.size(); ++b)
       {
+        marker_moves[b].clear();
         if (is_rigid(b) || outlines[b].has_anchors())
           continue;
         const Vector<double> &u = fields[b].displacement;
@@ -321,6 +323,7 @@ namespace mpmcd
             for (const auto &[k, w] : weights)
               for (unsigned int d = 0; d < dim; ++d)
                 v[d] += w * u[k * dim + d];
+            marker_moves[b].push_back(v);
             const double norm = v.norm();
             if (!(norm <= largest.second))
               largest = {b,

@@ -409,17 +409,11 @@ namespace mpmcd
       {
         if (is_rigid(b) || outlines[b].has_anchors())
           continue;
-        const BodyField<dim>                        &field = fields[b];
-        std::vector<std::pair<unsigned int, double>> weights;
-        for (auto &marker : outlines[b].markers())
-          {
-            interpolation_weights(b, marker, weights);
-            Tensor<1, dim> u;
-            for (const auto &[k, w] : weights)
-              for (unsigned int d = 0; d < dim; ++d)
-                u[d] += w * field.displacement[k * dim + d];
-            marker += u;
-          }
+        // The moves of the converged step (compute_marker_moves()).
+        auto &markers = outlines[b].markers();
+        AssertDimension(marker_moves[b].size(), markers.size());
+        for (unsigned int i = 0; i < markers.size(); ++i)
+          markers[i] += marker_moves[b][i];
         outlines[b].refine(2 * parameters.outline_spacing * h);
       }
 
