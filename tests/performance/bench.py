@@ -5,8 +5,8 @@ Usage:
   /usr/bin/python3 tests/performance/bench.py [BENCHMARK ...] [--quick]
       [--exe PATH] [--reuse] [--timeout SECONDS]
 
-BENCHMARK is any of hertz, rolling, compaction, cost, adaptive, scaling,
-reproducible, plates
+BENCHMARK is any of hertz, rolling, compaction, cost, needs, adaptive,
+scaling, reproducible, plates
 (default: all,
 in this order; scaling runs on 1 and 2 MPI ranks). Each runs mpmcd on a scene of prm/ with --set overrides, one run at
 a time, into build/bench/<benchmark>/<run>/, and then writes
@@ -36,6 +36,7 @@ import bench_hertz  # noqa: E402
 import bench_rolling  # noqa: E402
 import bench_compaction  # noqa: E402
 import bench_cost  # noqa: E402
+import bench_needs  # noqa: E402
 import bench_adaptive  # noqa: E402
 import bench_scaling  # noqa: E402
 import bench_reproducible  # noqa: E402
@@ -43,7 +44,7 @@ import bench_plates  # noqa: E402
 
 BENCHMARKS = {m.NAME: m for m in (bench_hertz, bench_rolling,
                                   bench_compaction, bench_cost,
-                                  bench_adaptive, bench_scaling,
+                                  bench_needs, bench_adaptive, bench_scaling,
                                   bench_reproducible, bench_plates)}
 
 
