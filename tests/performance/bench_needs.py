@@ -804,16 +804,15 @@ def item_text(item, r, res, lab):
                         if t else ""), ""]
     elif key == "gravity":
         w, s = pair("base", "gravity")
-        text = ("mpmcd has no separate body-force pass to leave out: the "
-                "transfer to the grid sets each nodal external force to m g "
-                "with whatever g is (source/simulator/transfer.cc, "
-                "`particles_to_grid`), so a gravity of 0 costs the same "
-                "multiplications as any other. Measured in the transfer "
-                "to the grid: %s; in the whole step: %s. %s" % (
+        text = ("Without gravity the transfer to the grid leaves the "
+                "nodal external force at zero instead of setting it to m g "
+                "(source/simulator/transfer.cc, `particles_to_grid`): one "
+                "multiplication per nodal dof, so little to save. Measured "
+                "in the transfer to the grid: %s; in the whole step: %s. %s" % (
                     said(w, "that section"), said(s, "the step"),
-                    "Both runs do the same work in that section, so this "
-                    "difference is not work left out but the measurement's "
-                    "noise%s." % (
+                    "One multiplication per dof is far below what this "
+                    "measurement resolves: the difference is the "
+                    "measurement's noise%s." % (
                         " (within the repetitions' spread)"
                         if w is not None and w["overlap"] and not w["single"]
                         else ", even though it is beyond the spread of the "
