@@ -726,6 +726,30 @@ namespace mpmcd
     assemble_contact_compliance();
 
     /**
+     * With 'Contact/Compliance = as needed': add to G the columns of the
+     * contacts @p new_contacts (sorted, not yet in G) with all their rows.
+     * For each body they touch, its owner solves once with the body's
+     * tangent per new direction and takes the entries h_i . x_j of every
+     * direction i on the body; the values of all bodies travel in one
+     * exchange.
+     */
+    void
+    add_compliance_columns(const std::vector<unsigned int> &new_contacts);
+
+    /**
+     * The contact solve of a Newton iteration with 'Contact/Compliance = as
+     * needed': Gauss-Seidel on the contacts whose columns are in G, which
+     * are first those with a warm-start force or a free velocity below
+     * their bound; then every contact outside G whose end velocity with the
+     * forces found falls below its bound gets its columns, and the solve is
+     * repeated from those forces, until no contact outside G would take a
+     * force. Returns the sweeps of all solves and the last one's
+     * convergence.
+     */
+    ContactSolverResult
+    solve_contacts_as_needed();
+
+    /**
      * Nodal forces of the contact forces @p forces on body @p b.
      */
     void
@@ -1022,8 +1046,13 @@ namespace mpmcd
 
     std::vector<ContactPoint<dim>> contacts;
     ContactProblem                 contact_problem;
-    Vector<double>                 contact_forces;
-    Vector<double>                 contact_impulses;
+    /**
+     * Per contact, whether its columns are in contact_problem.compliance
+     * (all of them with 'Contact/Compliance = all candidates').
+     */
+    std::vector<bool> contact_in_compliance;
+    Vector<double>    contact_forces;
+    Vector<double>    contact_impulses;
     std::map<std::tuple<unsigned int, unsigned int, NodeIndex>,
              std::pair<double, double>>
       previous_forces;

@@ -139,22 +139,37 @@ namespace mpmcd
     const double                                             *values,
     const double                                              factor)
   {
-    Assert(std::is_sorted(directions.begin(), directions.end()),
+    add(directions, directions, values, factor);
+  }
+
+
+
+  void
+  ContactCompliance::add(
+    const std::vector<std::pair<unsigned int, unsigned int>> &row_directions,
+    const std::vector<std::pair<unsigned int, unsigned int>> &column_directions,
+    const double                                             *values,
+    const double                                              factor)
+  {
+    Assert(std::is_sorted(row_directions.begin(), row_directions.end()),
            ExcInternalError());
-    const unsigned int        m = directions.size();
+    Assert(std::is_sorted(column_directions.begin(), column_directions.end()),
+           ExcInternalError());
+    const unsigned int        m = row_directions.size();
+    const unsigned int        n = column_directions.size();
     std::vector<unsigned int> rows;
-    for (const auto &[c, r] : directions)
+    for (const auto &[c, r] : row_directions)
       if (rows.empty() || rows.back() != c)
         rows.push_back(c);
 
     Column merged;
-    for (unsigned int j = 0; j < m; ++j)
+    for (unsigned int j = 0; j < n; ++j)
       {
-        const auto [c, r] = directions[j];
+        const auto [c, r] = column_directions[j];
         AssertIndexRange(c, columns.size());
         Column &column = columns[c];
         // Make room for every row contact of the block, in order.
-        if (r == 0 || j == 0 || directions[j - 1].first != c)
+        if (j == 0 || column_directions[j - 1].first != c)
           {
             merged.clear();
             merged.reserve(column.size() + rows.size());
@@ -174,10 +189,10 @@ namespace mpmcd
         auto it = column.begin();
         for (unsigned int i = 0; i < m; ++i)
           {
-            const auto [c2, r2] = directions[i];
+            const auto [c2, r2] = row_directions[i];
             while (it->first < c2)
               ++it;
-            it->second[2 * r2 + r] += factor * values[i * m + j];
+            it->second[2 * r2 + r] += factor * values[i * n + j];
           }
       }
   }

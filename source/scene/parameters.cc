@@ -415,6 +415,20 @@ namespace mpmcd
                         "Gauss-Seidel sweeps after which the contact solve of "
                         "a Newton iteration counts as not converged.");
       prm.declare_entry(
+        "Compliance",
+        "as needed",
+        Patterns::Selection("as needed|all candidates"),
+        "Which columns of the contact compliance G = (2/dt) H K^-1 H^T are "
+        "computed, each at the cost of solves with the body's tangent: 'as "
+        "needed' (default) those of the contacts that take a force, found "
+        "by an active set around the Gauss-Seidel solve (the contacts with a "
+        "warm-start force or a free velocity below their bound first, then "
+        "each open one whose end velocity would violate its bound, until "
+        "none does); 'all candidates' those of every candidate contact "
+        "(within 'Activation distance'), one forward solve each. Both solve "
+        "the same problem; they differ by the contact tolerance. 'as "
+        "needed' costs what the closed contacts do, not the candidates.");
+      prm.declare_entry(
         "Gap rule",
         "inelastic",
         Patterns::Selection("clipped|full|displacement|inelastic"),
@@ -876,6 +890,7 @@ namespace mpmcd
     prm.enter_subsection("Contact");
     contact_tolerance      = prm.get_double("Tolerance");
     max_contact_sweeps     = prm.get_integer("Max sweeps");
+    contact_compliance     = prm.get("Compliance");
     gap_rule               = prm.get("Gap rule");
     overlap_recovery_speed = prm.get_double("Overlap recovery speed");
     activation_distance    = prm.get_double("Activation distance");

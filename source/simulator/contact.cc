@@ -543,6 +543,169 @@ namespace mpmcd
 
   template <int dim>
   void
+  Simulator<dim>::add_compliance_columns(
+    const std::vector<unsigned int> &new_contacts)
+  {
+    const unsigned int n = contacts.size();
+    Assert(contact_in_compliance.size() == n, ExcInternalError());
+    std::vector<bool> is_new(n, false);
+    for (const unsigned int c : new_contacts)
+      {
+        Assert(!contact_in_compliance[c], ExcInternalError());
+        is_new[c] = true;
+      }
+
+    // Per body, the rows: the directions of every contact on it (the normal,
+    // and the tangent of a frictional one), and the new columns among them.
+    using Direction = std::pair<unsigned int, unsigned int>;
+    std::vector<std::vector<Direction>> rows(fields.size()),
+      columns(fields.size());
+    const auto add_directions = [&](const unsigned int b,
+                                    const unsigned int c) {
+      for (unsigned int r = 0; r < (contacts[c].friction != 0 ? 2u : 1u); ++r)
+        {
+          rows[b].emplace_back(c, r);
+          if (is_new[c])
+            columns[b].emplace_back(c, r);
+        }
+    };
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        add_directions(contacts[c].body_a, c);
+        if (contacts[c].body_b != numbers::invalid_unsigned_int)
+          add_directions(contacts[c].body_b, c);
+      }
+    std::size_t n_values = 0;
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      n_values += rows[b].size() * columns[b].size();
+    std::vector<double> values(n_values, 0.);
+
+    // The unit force of direction (c, r) on body b's nodes, as (dof, value).
+    const auto unit_force = [&](const unsigned int b, const Direction &dir) {
+      const ContactPoint<dim> &contact = contacts[dir.first];
+      const bool               on_a    = contact.body_a == b;
+      const Tensor<1, dim>    &d =
+        dir.second == 0 ? contact.normal : contact.tangent;
+      std::vector<std::pair<unsigned int, double>> entries;
+      for (const auto &[k, w] : on_a ? contact.nodes_a : contact.nodes_b)
+        for (unsigned int e = 0; e < dim; ++e)
+          entries.emplace_back(k * dim + e, (on_a ? w : -w) * d[e]);
+      return entries;
+    };
+
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    std::size_t offset = 0;
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        const unsigned int m = rows[b].size(), m_new = columns[b].size();
+        if (owner_rank[b] == rank && m_new > 0)
+          {
+            std::vector<std::vector<std::pair<unsigned int, double>>> h(m);
+            unsigned int lowest = fields[b].dofs.n_dofs();
+            for (unsigned int i = 0; i < m; ++i)
+              {
+                h[i] = unit_force(b, rows[b][i]);
+                for (const auto &[dof, value] : h[i])
+                  lowest = std::min(lowest, dof);
+              }
+            // Only the entries of x_j at the rows' dofs are needed: the back
+            // substitution of a band factor stops at the lowest of them.
+            const BandCholesky *band = fields[b].band.get();
+            Vector<double>      f(fields[b].dofs.n_dofs()), x;
+            for (unsigned int j = 0; j < m_new; ++j)
+              {
+                f = 0;
+                for (const auto &[dof, value] : unit_force(b, columns[b][j]))
+                  f[dof] += value;
+                if (band != nullptr)
+                  {
+                    band->forward_solve(x, f);
+                    band->backward_solve(x, lowest);
+                  }
+                else
+                  solve_linear(b, f, x);
+                for (unsigned int i = 0; i < m; ++i)
+                  {
+                    double value = 0;
+                    for (const auto &[dof, w] : h[i])
+                      value += w * x[dof];
+                    values[offset + i * m_new + j] = value;
+                  }
+              }
+          }
+        offset += m * m_new;
+      }
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 &&
+        !values.empty())
+      Utilities::MPI::sum(ArrayView<const double>(values.data(), values.size()),
+                          mpi_communicator,
+                          ArrayView<double>(values.data(), values.size()));
+
+    offset = 0;
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      {
+        if (!columns[b].empty())
+          contact_problem.compliance.add(rows[b],
+                                         columns[b],
+                                         values.data() + offset,
+                                         2 / dt);
+        offset += rows[b].size() * columns[b].size();
+      }
+    for (const unsigned int c : new_contacts)
+      contact_in_compliance[c] = true;
+  }
+
+
+
+  template <int dim>
+  ContactSolverResult
+  Simulator<dim>::solve_contacts_as_needed()
+  {
+    const unsigned int        n       = contacts.size();
+    const ContactProblem     &problem = contact_problem;
+    std::vector<unsigned int> needed;
+    for (unsigned int c = 0; c < n; ++c)
+      if (!contact_in_compliance[c] &&
+          (contact_forces[2 * c] > 0 ||
+           problem.free_velocity[2 * c] < problem.lower_bound[c]))
+        needed.push_back(c);
+
+    ContactSolverResult total;
+    while (true)
+      {
+        if (!needed.empty())
+          {
+            TimerOutput::Scope t(*timer, "4 contact compliance");
+            add_compliance_columns(needed);
+          }
+        TimerOutput::Scope        t(*timer, "4 contact solve");
+        const ContactSolverResult result =
+          solve_contacts(problem,
+                         contact_forces,
+                         parameters.contact_tolerance,
+                         parameters.max_contact_sweeps);
+        total.sweeps += result.sweeps;
+        total.converged = result.converged;
+        total.change    = result.change;
+
+        // The contacts outside G take no force; with the forces found, would
+        // their end velocity fall below the bound?
+        Vector<double> v(problem.free_velocity);
+        problem.compliance.vmult_add(v, contact_forces);
+        needed.clear();
+        for (unsigned int c = 0; c < n; ++c)
+          if (!contact_in_compliance[c] && v[2 * c] < problem.lower_bound[c])
+            needed.push_back(c);
+        if (needed.empty())
+          return total;
+      }
+  }
+
+
+
+  template <int dim>
+  void
   Simulator<dim>::contact_nodal_forces(const unsigned int    b,
                                        const Vector<double> &forces,
                                        Vector<double>       &nodal) const

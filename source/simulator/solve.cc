@@ -128,10 +128,18 @@ namespace mpmcd
                                                      "\nResidual history:\n" +
                                                      monitor.history())));
           }
+        // G follows the factorisations; 'as needed' starts it empty and adds
+        // the columns the contact solve asks for.
         if (!contacts.empty() && (k == 1 || n_renewed > 0))
           {
             TimerOutput::Scope t(*timer, "4 contact compliance");
-            assemble_contact_compliance();
+            const bool all = parameters.contact_compliance == "all candidates";
+            if (all)
+              assemble_contact_compliance();
+            else
+              contact_problem.compliance.reinit(2 * contacts.size(),
+                                                2 * contacts.size());
+            contact_in_compliance.assign(contacts.size(), all);
           }
         {
           TimerOutput::Scope t(*timer, "3 linear solve");
@@ -145,23 +153,28 @@ namespace mpmcd
           fields[b].contact_force = 0;
         if (!contacts.empty())
           {
-            TimerOutput::Scope          t(*timer, "4 contact solve");
-            std::vector<Vector<double>> v_free(nb);
-            for (unsigned int b = 0; b < nb; ++b)
-              {
-                const BodyField<dim> &field = fields[b];
-                v_free[b].reinit(field.displacement.size());
-                for (unsigned int i = 0; i < v_free[b].size(); ++i)
-                  v_free[b][i] =
-                    2 / dt * (field.displacement[i] + free_increment[b][i]) -
-                    field.velocity[i];
-              }
-            contact_problem.free_velocity = relative_velocities(v_free);
-            const ContactSolverResult result =
-              solve_contacts(contact_problem,
-                             contact_forces,
-                             parameters.contact_tolerance,
-                             parameters.max_contact_sweeps);
+            ContactSolverResult result;
+            {
+              TimerOutput::Scope          t(*timer, "4 contact solve");
+              std::vector<Vector<double>> v_free(nb);
+              for (unsigned int b = 0; b < nb; ++b)
+                {
+                  const BodyField<dim> &field = fields[b];
+                  v_free[b].reinit(field.displacement.size());
+                  for (unsigned int i = 0; i < v_free[b].size(); ++i)
+                    v_free[b][i] =
+                      2 / dt * (field.displacement[i] + free_increment[b][i]) -
+                      field.velocity[i];
+                }
+              contact_problem.free_velocity = relative_velocities(v_free);
+              if (parameters.contact_compliance == "all candidates")
+                result = solve_contacts(contact_problem,
+                                        contact_forces,
+                                        parameters.contact_tolerance,
+                                        parameters.max_contact_sweeps);
+            }
+            if (parameters.contact_compliance != "all candidates")
+              result = solve_contacts_as_needed();
             contact_sweeps += result.sweeps;
             contact_converged = result.converged;
             // With step halving allowed, three contact solves in a row that

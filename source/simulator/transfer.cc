@@ -271,7 +271,7 @@ namespace mpmcd
               }
             if (has_gravity)
               field.external_force[i] = m * gravity[i % dim];
-            field.mass_gradient[i]  = base[3 * nd + i];
+            field.mass_gradient[i] = base[3 * nd + i];
           }
       }
     set_rigid_nodal_fields();

@@ -88,13 +88,14 @@ namespace mpmcd
 
 
   void
-  BandCholesky::backward_solve(Vector<double> &x) const
+  BandCholesky::backward_solve(Vector<double>    &x,
+                               const unsigned int first) const
   {
     AssertDimension(x.size(), n_rows);
     // Back substitution with L^T: row j of L^T is column j of L.
     const std::size_t ldab = kd + 1;
     double *const     xp   = x.begin();
-    for (unsigned int j = n_rows; j-- > 0;)
+    for (unsigned int j = n_rows; j-- > first;)
       {
         const double *const column = band.data() + j * ldab;
         const unsigned int  m      = std::min(kd, n_rows - 1 - j);

@@ -12,15 +12,18 @@ mpmcd leaves out by itself the work a scene does not need:
       dofs are the nodes its points reach, not the whole grid);
   (5) output only of the fields asked for ('Output/Fields');
   (6) rigid bodies among soft ones, each with its 3 degrees of freedom
-      ('Rigid' per body): no tangent to assemble and factorise.
+      ('Rigid' per body): no tangent to assemble and factorise;
+  (7) contact compliance only for the contacts that take a force
+      ('Contact/Compliance = as needed', the default): no solves for the
+      candidates that stay open.
 
 Since the code skips the work automatically, each item is measured as a
 pair of runs (or a small set): the scene that can skip the work (A) against
 an equivalent scene that forces it (B), e.g. a friction coefficient of 1e-9
 instead of 0 (the same physics to about 1e-9, but the tangential directions
 are in), a far wall that is never touched, a gravity of 1e-30 m/s^2, the
-grid's extent 4x around the same bodies. (5) compares the fields written
-at every step, (6) all soft, half rigid and all rigid (a different model,
+grid's extent 4x around the same bodies, 'Contact/Compliance = all
+candidates'. (5) compares the fields written at every step, (6) all soft, half rigid and all rigid (a different model,
 the same scene).
 
 Most items run on the 30-disk compaction (prm/compaction.prm, from its
@@ -196,6 +199,8 @@ def compaction_settings():
         s.append((key, "output", "`Output/Interval` = 1, `Output/Fields` = "
                   "%s" % fields, [("Output/Interval", "1"),
                                   ("Output/Fields", fields)], 0))
+    s.append(("compliance_all", "compliance", "`Contact/Compliance` = all "
+              "candidates", [("Contact/Compliance", "all candidates")], 0))
     s.append(("rigid_mix", "rigid", "the 30 disks given one by one "
               "(`Bodies/Body k`), the odd-numbered %d rigid (among them "
               "disk %d, the highest, which the top wall pushes first)"
@@ -348,6 +353,12 @@ ITEMS = [
               ("rigid_all", "30 rigid")],
      "sections": [S3A, S3S, S4C], "output": False,
      "pairs": [("rigid_mix", "base"), ("rigid_all", "base")]},
+    {"key": "compliance",
+     "title": "(7) Contact compliance only where a contact takes a force",
+     "rows": [("base", "as needed (default)"),
+              ("compliance_all", "all candidates")],
+     "sections": [S4C, S4S], "output": False,
+     "pairs": [("base", "compliance_all")]},
 ]
 
 
@@ -358,7 +369,8 @@ SHORT = {"base": "as written", "friction": "mu = %s" % TINY_FRICTION,
          "out_grid": "grid", "out_bodies": "bodies",
          "rigid_mix": "15 rigid\n15 soft", "rigid_all": "30 rigid",
          "soft_list": "30 soft,\none by one", "disk": "disk alone",
-         "disk_wall": "far wall", "disk_body": "far body"}
+         "disk_wall": "far wall", "disk_body": "far body",
+         "compliance_all": "all\ncandidates"}
 
 
 def section_time(rec, sections):
@@ -463,7 +475,8 @@ def evaluate(records):
     res["same"] = {}
     for lean, forced in [("base", "friction"), ("base", "gravity"),
                          ("base", "extent%d" % EXTENT), ("base", "soft_list"),
-                         ("disk", "disk_wall"), ("base", "rigid_mix")]:
+                         ("disk", "disk_wall"), ("base", "rigid_mix"),
+                         ("base", "compliance_all")]:
         if lean in first and forced in first and first[lean]["stats"] \
                 and first[forced]["stats"]:
             res["same"][forced] = differences(first[lean]["stats"],
@@ -481,7 +494,9 @@ def make_figure(ctx, res):
     the rest of the step (sections 1-5, or 1-6 for the output)."""
     import matplotlib.pyplot as plt
     path = ctx.figure("needs_savings.png")
-    fig, axes = plt.subplots(2, 3, figsize=(12, 7.4))
+    fig, axes = plt.subplots(3, 3, figsize=(12, 10.5))
+    for ax in axes.flat[len(ITEMS):]:
+        ax.axis("off")
     for ax, item in zip(axes.flat, ITEMS):
         rows = res[item["key"]]["rows"]
         labels, med, lo, hi, rest = [], [], [], [], []
@@ -773,8 +788,8 @@ def item_text(item, r, res, lab):
                 "compliance and the Gauss-Seidel sweeps with their normal "
                 "direction only; with mu = %s the tangential directions are "
                 "in too (each body computes the compliance entries of twice "
-                "the directions: one more forward solve with its factor per "
-                "contact it has, four times the entries). Saved in the contact "
+                "the directions: one more solve with its factor per contact "
+                "that takes a force, four times the entries). Saved in the contact "
                 "compliance and solve: %s; in the whole step: %s." % (
                     TINY_FRICTION, said(w, "those sections"),
                     said(s, "the step")))
@@ -915,4 +930,23 @@ def item_text(item, r, res, lab):
                   "all-soft run to the last bit: in these steps no rigid "
                   "disk was touched.")
         out += [text + (" " + t if t else ""), ""]
+    elif key == "compliance":
+        w, s = pair("base", "compliance_all")
+        a = res["compliance"]["rows"].get("base")
+        text = ("With `Contact/Compliance` = as needed (the default) G gets "
+                "the columns of the contacts that take a force, found by an "
+                "active set around the Gauss-Seidel solve: one solve with "
+                "the body's factor per such contact direction. With all "
+                "candidates every contact within `Activation distance` "
+                "gets its column, one forward solve each, and the dense "
+                "block of dot products. In these first steps of the "
+                "compaction%s. Saved in the contact compliance and solve: "
+                "%s; in the whole step: %s." % (
+                    (" %s candidates are open for %s closed a step "
+                     "(medians)" % (fmt(a["candidates"] - a["contacts"]),
+                                   fmt(a["contacts"])))
+                    if a and a.get("candidates") is not None else "",
+                    said(w, "those sections"), said(s, "the step")))
+        t = same_text(res, "compliance_all", "All candidates")
+        out += [text + " " + t if t else text, ""]
     return out

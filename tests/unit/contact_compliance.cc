@@ -7,7 +7,12 @@
 // contact with the same weights. Also: the response solves K x = f, G is
 // symmetric and positive definite, and no contact is more compliant than
 // its nodes' masses alone allow (K >= 4/dt^2 M gives
-// G_nn <= dt/2 sum_k w_k^2 / m_k).
+// G_nn <= dt/2 sum_k w_k^2 / m_k). Both ways of building G: 'all
+// candidates' (every column) and 'as needed' (the columns of the contacts
+// the solve finds to take a force): there every stored column is checked
+// the same way, every contact with a force has its column, and every
+// contact -- also those without a column -- ends the step satisfying
+// Signorini and Coulomb.
 
 #include <mpmcd/simulator.h>
 
@@ -103,10 +108,13 @@ end
 namespace
 {
   void
-  run_case(const bool frictional, const std::string &shape_functions)
+  run_case(const bool         frictional,
+           const std::string &shape_functions,
+           const std::string &compliance)
   {
     deallog << (frictional ? "friction 0.3" : "frictionless") << ", "
-            << shape_functions << " shape functions" << std::endl;
+            << shape_functions << " shape functions, compliance " << compliance
+            << std::endl;
     ParameterHandler       prm;
     mpmcd::Parameters<dim> parameters;
     std::string            text(scene);
@@ -118,12 +126,13 @@ namespace
     text.replace(text.find("set Cell size"),
                  0,
                  "set Shape functions = " + shape_functions + "\n  ");
-    mpmcd_tests::read_scene<dim>(text,
-                                 prm,
-                                 parameters,
-                                 std::string(frictional ? "run_frictional_" :
-                                                          "run_frictionless_") +
-                                   shape_functions);
+    text += "subsection Contact\n  set Compliance = " + compliance + "\nend\n";
+    mpmcd_tests::read_scene<dim>(
+      text,
+      prm,
+      parameters,
+      std::string(frictional ? "run_frictional_" : "run_frictionless_") +
+        shape_functions + "_" + (compliance == "as needed" ? "needed" : "all"));
     const double          dt = parameters.time_step;
     mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
     sim.run_steps(5);
@@ -146,6 +155,22 @@ namespace
     mpmcd_tests::check("G is 2 n_contacts square",
                        G.m() == 2 * n && G.n() == 2 * n && n > 0);
 
+    // The contacts whose columns G holds.
+    std::vector<unsigned int> stored;
+    bool                      forces_stored = true;
+    for (unsigned int c = 0; c < n; ++c)
+      if (G.block(c, c) != nullptr)
+        stored.push_back(c);
+      else
+        forces_stored = forces_stored && forces[2 * c] == 0;
+    std::cout << stored.size() << " columns stored" << std::endl;
+    if (compliance == "all candidates")
+      mpmcd_tests::check("G holds every contact's column", stored.size() == n);
+    else
+      mpmcd_tests::check("G holds the column of every contact with a force, "
+                         "and fewer than all",
+                         forces_stored && stored.size() < n);
+
     const auto &field     = sim.get_body_field(0);
     const auto  direction = [&](const unsigned int c, const unsigned int r) {
       return r == 0 ? contacts[c].normal : contacts[c].tangent;
@@ -160,7 +185,7 @@ namespace
     // Without friction the tangential columns and rows are not assembled
     // (no tangential force can arise): probe the normal block only.
     const unsigned int n_directions = frictional ? 2 : 1;
-    for (unsigned int c = 0; c < n; ++c)
+    for (const unsigned int c : stored)
       for (unsigned int r = 0; r < n_directions; ++r)
         {
           // The unit force of contact c in direction r, on the nodes of body a.
@@ -204,7 +229,8 @@ namespace
         }
     std::cout << "probe error / max |G| = " << probe_error / max_G
               << ", |K x - f| = " << solve_error << std::endl;
-    mpmcd_tests::check(std::string("every ") + (frictional ? "" : "normal ") +
+    mpmcd_tests::check(std::string("every stored ") +
+                         (frictional ? "" : "normal ") +
                          "column of G = projected velocity response of a "
                          "unit contact force (1e-8 max|G|)",
                        probe_error < 1e-8 * max_G);
@@ -213,11 +239,15 @@ namespace
 
     // Symmetry and definiteness of the assembled part: all of G with
     // friction, its normal block without.
-    const unsigned int m = n_directions * n;
+    // (Over the stored columns.)
+    const unsigned int m = n_directions * stored.size();
     FullMatrix<double> A(m, m);
+    const auto         index = [&](const unsigned int i) {
+      return 2 * stored[i / n_directions] + i % n_directions;
+    };
     for (unsigned int i = 0; i < m; ++i)
       for (unsigned int j = 0; j < m; ++j)
-        A(i, j) = frictional ? G(i, j) : G(2 * i, 2 * j);
+        A(i, j) = G(index(i), index(j));
     double asymmetry = 0;
     for (unsigned int i = 0; i < m; ++i)
       for (unsigned int j = 0; j < i; ++j)
@@ -229,7 +259,7 @@ namespace
     mpmcd_tests::check(part + " is positive definite", positive_definite(A));
 
     double worst_ratio = 0;
-    for (unsigned int c = 0; c < n; ++c)
+    for (const unsigned int c : stored)
       {
         double bound = 0;
         for (const auto &[k, w] : contacts[c].nodes_a)
@@ -293,9 +323,10 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                 log;
-  for (const std::string shape_functions : {"linear", "gimp"})
-    {
-      run_case(true, shape_functions);
-      run_case(false, shape_functions);
-    }
+  for (const std::string compliance : {"all candidates", "as needed"})
+    for (const std::string shape_functions : {"linear", "gimp"})
+      {
+        run_case(true, shape_functions, compliance);
+        run_case(false, shape_functions, compliance);
+      }
 }

@@ -68,6 +68,21 @@ namespace mpmcd
         const double                                              factor);
 
     /**
+     * Add @p factor times a dense rectangular block: entry (i, j) of the
+     * m x n row-major @p values belongs to row 2 c_i + r_i, (c_i, r_i) =
+     * @p row_directions[i], and column 2 c_j + r_j, (c_j, r_j) =
+     * @p column_directions[j]; both sorted by (c, r). Only the columns named
+     * get blocks.
+     */
+    void
+    add(
+      const std::vector<std::pair<unsigned int, unsigned int>> &row_directions,
+      const std::vector<std::pair<unsigned int, unsigned int>>
+                   &column_directions,
+      const double *values,
+      const double  factor);
+
+    /**
      * The block G(2 c2 + ., 2 c + .) of column @p c, or nullptr where none
      * is stored.
      */

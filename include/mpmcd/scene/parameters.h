@@ -171,6 +171,8 @@ namespace mpmcd
     double contact_tolerance;
     /** Gauss-Seidel sweeps before the contact solve gives up. */
     unsigned int max_contact_sweeps;
+    /** "as needed" or "all candidates": which columns of G are computed. */
+    std::string contact_compliance;
     /** "clipped", "full", "displacement" or "inelastic". */
     std::string gap_rule;
     /** Largest push-out speed of an overlap (0: no limit). */

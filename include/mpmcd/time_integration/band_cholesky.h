@@ -51,10 +51,13 @@ namespace mpmcd
 
     /**
      * x = L^{-T} y in place, the backward half of a solve: after
-     * forward_solve(x, f), backward_solve(x) leaves x = K^{-1} f.
+     * forward_solve(x, f), backward_solve(x) leaves x = K^{-1} f. With
+     * @p first > 0 the substitution stops there: only the entries from
+     * @p first on are those of L^{-T} y, the ones before it are left as
+     * they were.
      */
     void
-    backward_solve(Vector<double> &x) const;
+    backward_solve(Vector<double> &x, const unsigned int first = 0) const;
 
     /**
      * Size of the matrix.
