@@ -47,30 +47,94 @@ namespace mpmcd
             }
         }
 
-    // Column by column (LAPACK's dpbtf2, with contiguous inner loops): the
-    // pivot, the column below it, and the rank-one update of the kd x kd
-    // triangle that follows.
-    for (unsigned int j = 0; j < n_rows; ++j)
+    // Column by column as LAPACK's dpbtf2 (the pivot, the column below it,
+    // the rank-one update of the kd x kd triangle that follows), in blocks
+    // of four columns: a block's updates of the columns after it are made
+    // together, so that the triangle is read and written once per block
+    // instead of once per column. Every entry receives the same updates in
+    // the same order as column by column: the factor is the same to the
+    // bit.
+    constexpr unsigned int block = 4;
+    for (unsigned int j0 = 0; j0 < n_rows; j0 += block)
       {
-        double *const column = band.data() + static_cast<std::size_t>(j) * ldab;
-        if (!(column[0] > 0))
+        const unsigned int nb = std::min(block, n_rows - j0);
+        for (unsigned int p = 0; p < nb; ++p)
           {
-            *this = BandCholesky();
-            return false;
+            const unsigned int j = j0 + p;
+            double *const      column =
+              band.data() + static_cast<std::size_t>(j) * ldab;
+            if (!(column[0] > 0))
+              {
+                *this = BandCholesky();
+                return false;
+              }
+            const double       pivot = std::sqrt(column[0]);
+            const unsigned int m     = std::min(kd, n_rows - 1 - j);
+            column[0]                = pivot;
+            for (unsigned int i = 1; i <= m; ++i)
+              column[i] /= pivot;
+            // The block's later columns at once.
+            for (unsigned int k = 1; k <= std::min(m, nb - 1 - p); ++k)
+              {
+                double *const target =
+                  column + static_cast<std::size_t>(k) * ldab;
+                const double lk = column[k];
+                if (lk == 0)
+                  continue;
+                for (unsigned int i = k; i <= m; ++i)
+                  target[i - k] -= column[i] * lk;
+              }
           }
-        const double       pivot = std::sqrt(column[0]);
-        const unsigned int m     = std::min(kd, n_rows - 1 - j);
-        column[0]                = pivot;
-        for (unsigned int i = 1; i <= m; ++i)
-          column[i] /= pivot;
-        for (unsigned int k = 1; k <= m; ++k)
+
+        // The columns t after the block: entry i of column t (row t + i)
+        // gets -L(t + i, j0 + p) L(t, j0 + p) for the block's columns p
+        // that reach row t + i, i.e. for i <= lim[p] = min(kd - (t - j0 -
+        // p), n - 1 - t); lim grows with p.
+        const unsigned int last = std::min(n_rows - 1, j0 + nb - 1 + kd);
+        for (unsigned int t = j0 + nb; t <= last; ++t)
           {
-            double *const target = column + static_cast<std::size_t>(k) * ldab;
-            const double  lk     = column[k];
-            if (lk == 0)
-              continue;
-            for (unsigned int i = k; i <= m; ++i)
-              target[i - k] -= column[i] * lk;
+            double *__restrict target =
+              band.data() + static_cast<std::size_t>(t) * ldab;
+            const double *source[block];
+            double        lk[block];
+            int           lim[block];
+            for (unsigned int p = 0; p < nb; ++p)
+              {
+                const unsigned int offset = t - j0 - p;
+                lim[p] = std::min(static_cast<int>(kd) - static_cast<int>(offset),
+                                  static_cast<int>(n_rows - 1 - t));
+                source[p] = band.data() +
+                            static_cast<std::size_t>(j0 + p) * ldab + offset;
+                lk[p] = lim[p] >= 0 ? source[p][0] : 0.;
+              }
+            int i = 0;
+            if (nb == block && lim[0] >= 0)
+              {
+                const double *__restrict s0 = source[0];
+                const double *__restrict s1 = source[1];
+                const double *__restrict s2 = source[2];
+                const double *__restrict s3 = source[3];
+                const double l0 = lk[0], l1 = lk[1], l2 = lk[2], l3 = lk[3];
+                const int    end = lim[0];
+                for (; i <= end; ++i)
+                  {
+                    double x = target[i];
+                    x -= s0[i] * l0;
+                    x -= s1[i] * l1;
+                    x -= s2[i] * l2;
+                    x -= s3[i] * l3;
+                    target[i] = x;
+                  }
+              }
+            // The rest: entries that fewer of the block's columns reach.
+            for (unsigned int q = 0; q < nb; ++q)
+              for (; i <= lim[q]; ++i)
+                {
+                  double x = target[i];
+                  for (unsigned int p = q; p < nb; ++p)
+                    x -= source[p][i] * lk[p];
+                  target[i] = x;
+                }
           }
       }
     return true;
