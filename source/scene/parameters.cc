@@ -462,6 +462,19 @@ namespace mpmcd
                         "between the outlines at it is below this many cell "
                         "sizes.");
       prm.declare_entry(
+        "Gap patch",
+        "0.5",
+        Patterns::Double(0, 2),
+        "The gap of a contact between two bodies at a node is the smallest "
+        "distance between their outlines along the contact normal, measured "
+        "on the line through the node and on the lines at +- this many cell "
+        "sizes from it along the tangent: the contact then keeps the outlines "
+        "apart over the node's patch, not only at the node. Each outline "
+        "follows its own body's points and wrinkles between the nodes by "
+        "about a tenth of a cell; measured at the node only (0), the "
+        "wrinkles of two pressed bodies interpenetrate between the nodes "
+        "(doc/design.md, 'The overlap of the outlines').");
+      prm.declare_entry(
         "Wall points per cell",
         "1",
         Patterns::Integer(1, 64),
@@ -894,6 +907,7 @@ namespace mpmcd
     gap_rule               = prm.get("Gap rule");
     overlap_recovery_speed = prm.get_double("Overlap recovery speed");
     activation_distance    = prm.get_double("Activation distance");
+    gap_patch              = prm.get_double("Gap patch");
     body_friction          = prm.get_double("Friction coefficient");
     wall_contacts          = prm.get("Wall contacts");
     outline_spacing        = prm.get_double("Outline spacing");

@@ -406,7 +406,24 @@ namespace mpmcd
               const double t_b = outlines[b].nearest_crossing(x, n);
               if (!std::isfinite(t_a) || !std::isfinite(t_b))
                 continue;
-              const double gap = t_a - t_b;
+              double gap = t_a - t_b;
+              // Over the node's patch: the smallest gap at +- 'Gap patch'
+              // cells along the tangent too.
+              if (parameters.gap_patch > 0)
+                {
+                  Tensor<1, dim> tangent;
+                  tangent[0] = -n[1];
+                  tangent[1] = n[0];
+                  for (const double side : {-1., 1.})
+                    {
+                      const Point<dim> y =
+                        x + side * parameters.gap_patch * h * tangent;
+                      const double s_a = outlines[a].nearest_crossing(y, n);
+                      const double s_b = outlines[b].nearest_crossing(y, n);
+                      if (std::isfinite(s_a) && std::isfinite(s_b))
+                        gap = std::min(gap, s_a - s_b);
+                    }
+                }
               if (gap > parameters.activation_distance * h)
                 continue;
 

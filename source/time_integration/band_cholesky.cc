@@ -101,8 +101,9 @@ namespace mpmcd
             for (unsigned int p = 0; p < nb; ++p)
               {
                 const unsigned int offset = t - j0 - p;
-                lim[p] = std::min(static_cast<int>(kd) - static_cast<int>(offset),
-                                  static_cast<int>(n_rows - 1 - t));
+                lim[p] =
+                  std::min(static_cast<int>(kd) - static_cast<int>(offset),
+                           static_cast<int>(n_rows - 1 - t));
                 source[p] = band.data() +
                             static_cast<std::size_t>(j0 + p) * ldab + offset;
                 lk[p] = lim[p] >= 0 ? source[p][0] : 0.;

@@ -179,6 +179,11 @@ namespace mpmcd
     double overlap_recovery_speed;
     /** Gaps below this many cell sizes make a candidate contact. */
     double activation_distance;
+    /**
+     * Half width, in cell sizes, of the patch along the tangent over which a
+     * body-body contact's gap is the smallest (0: at the node only).
+     */
+    double gap_patch;
     /** Wall contact points per cell along a wall ("grid lines"). */
     unsigned int wall_points_per_cell;
     /** Initial spacing of the outline markers, in cell sizes. */
