@@ -467,9 +467,10 @@ namespace mpmcd
         Patterns::Double(0, 2),
         "The gap of a contact between two bodies at a node is the smallest "
         "distance between their outlines along the contact normal, measured "
-        "on the line through the node and on the lines at +- this many cell "
-        "sizes from it along the tangent: the contact then keeps the outlines "
-        "apart over the node's patch, not only at the node. Each outline "
+        "on the line through the node and on lines a quarter of a cell apart "
+        "up to +- this many cell sizes from it along the tangent: the contact "
+        "then keeps the outlines apart over the node's patch, not only at the "
+        "node. Each outline "
         "follows its own body's points and wrinkles between the nodes by "
         "about a tenth of a cell; measured at the node only (0), the "
         "wrinkles of two pressed bodies interpenetrate between the nodes "

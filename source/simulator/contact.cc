@@ -407,22 +407,27 @@ namespace mpmcd
               if (!std::isfinite(t_a) || !std::isfinite(t_b))
                 continue;
               double gap = t_a - t_b;
-              // Over the node's patch: the smallest gap at +- 'Gap patch'
-              // cells along the tangent too.
+              // Over the node's patch: the smallest gap on lines a quarter
+              // of a cell apart up to +- 'Gap patch' cells along the
+              // tangent.
               if (parameters.gap_patch > 0)
                 {
                   Tensor<1, dim> tangent;
-                  tangent[0] = -n[1];
-                  tangent[1] = n[0];
-                  for (const double side : {-1., 1.})
-                    {
-                      const Point<dim> y =
-                        x + side * parameters.gap_patch * h * tangent;
-                      const double s_a = outlines[a].nearest_crossing(y, n);
-                      const double s_b = outlines[b].nearest_crossing(y, n);
-                      if (std::isfinite(s_a) && std::isfinite(s_b))
-                        gap = std::min(gap, s_a - s_b);
-                    }
+                  tangent[0]                = -n[1];
+                  tangent[1]                = n[0];
+                  const unsigned int n_side = static_cast<unsigned int>(
+                    std::ceil(parameters.gap_patch / 0.25 - 1e-9));
+                  for (unsigned int k = 1; k <= n_side; ++k)
+                    for (const double side : {-1., 1.})
+                      {
+                        const Point<dim> y = x + side * k *
+                                                   parameters.gap_patch /
+                                                   n_side * h * tangent;
+                        const double s_a = outlines[a].nearest_crossing(y, n);
+                        const double s_b = outlines[b].nearest_crossing(y, n);
+                        if (std::isfinite(s_a) && std::isfinite(s_b))
+                          gap = std::min(gap, s_a - s_b);
+                      }
                 }
               if (gap > parameters.activation_distance * h)
                 continue;
