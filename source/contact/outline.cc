@@ -2,6 +2,7 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -130,39 +131,166 @@ namespace mpmcd
 
 
   template <int dim>
+  void
+  Outline<dim>::add_crossing(const unsigned int    i,
+                             const Point<dim>     &origin,
+                             const Tensor<1, dim> &direction,
+                             double               &best) const
+  {
+    const auto cross = [](const Tensor<1, dim> &a, const Tensor<1, dim> &b) {
+      return a[0] * b[1] - a[1] * b[0];
+    };
+    const unsigned int   n     = points.size();
+    const Point<dim>    &p     = points[i];
+    const Tensor<1, dim> e     = points[(i + 1) % n] - p;
+    const Tensor<1, dim> w     = p - origin;
+    const double         denom = cross(direction, e);
+    const double         scale = e.norm();
+    if (std::abs(denom) <= 1e-12 * scale)
+      {
+        // A segment along the line: its end points are crossings.
+        if (std::abs(cross(w, direction)) <= 1e-12 * scale)
+          for (const double t : {w * direction, (w + e) * direction})
+            if (std::abs(t) < std::abs(best))
+              best = t;
+        return;
+      }
+    // origin + t d = p + s e
+    const double t = cross(w, e) / denom;
+    const double s = cross(w, direction) / denom;
+    if (s >= -1e-12 && s <= 1 + 1e-12 && std::abs(t) < std::abs(best))
+      best = t;
+  }
+
+
+
+  template <int dim>
   double
   Outline<dim>::nearest_crossing(const Point<dim>     &origin,
                                  const Tensor<1, dim> &direction) const
   {
     AssertThrow(dim == 2, ExcNotImplemented());
-    double     best  = std::numeric_limits<double>::infinity();
-    const auto cross = [](const Tensor<1, dim> &a, const Tensor<1, dim> &b) {
-      return a[0] * b[1] - a[1] * b[0];
-    };
-    const unsigned int n = points.size();
+    double best = std::numeric_limits<double>::infinity();
+    for (unsigned int i = 0; i < points.size(); ++i)
+      add_crossing(i, origin, direction, best);
+    return best;
+  }
+
+
+
+  template <int dim>
+  double
+  Outline<dim>::nearest_crossing(
+    const Point<dim>                &origin,
+    const Tensor<1, dim>            &direction,
+    const std::vector<unsigned int> &segments) const
+  {
+    AssertThrow(dim == 2, ExcNotImplemented());
+    double best = std::numeric_limits<double>::infinity();
+    for (const unsigned int i : segments)
+      add_crossing(i, origin, direction, best);
+    return best;
+  }
+
+
+
+  template <int dim>
+  OutlineSearch<dim>::OutlineSearch(const Outline<dim> &outline,
+                                    const double        bucket_size)
+    : outline(&outline)
+    , bucket_size(bucket_size)
+  {
+    AssertThrow(dim == 2, ExcNotImplemented());
+    Assert(bucket_size > 0, ExcInternalError());
+    const auto        &p = outline.markers();
+    const unsigned int n = p.size();
     for (unsigned int i = 0; i < n; ++i)
       {
-        const Point<dim>    &p     = points[i];
-        const Tensor<1, dim> e     = points[(i + 1) % n] - p;
-        const Tensor<1, dim> w     = p - origin;
-        const double         denom = cross(direction, e);
-        const double         scale = e.norm();
-        if (std::abs(denom) <= 1e-12 * scale)
-          {
-            // A segment along the line: its end points are crossings.
-            if (std::abs(cross(w, direction)) <= 1e-12 * scale)
-              for (const double t : {w * direction, (w + e) * direction})
-                if (std::abs(t) < std::abs(best))
-                  best = t;
-            continue;
-          }
-        // origin + t d = p + s e
-        const double t = cross(w, e) / denom;
-        const double s = cross(w, direction) / denom;
-        if (s >= -1e-12 && s <= 1 + 1e-12 && std::abs(t) < std::abs(best))
-          best = t;
+        const Point<dim> &a  = p[i];
+        const Point<dim> &b  = p[(i + 1) % n];
+        const auto        lo = [&](const unsigned int d) {
+          return static_cast<std::int64_t>(
+            std::floor(std::min(a[d], b[d]) / bucket_size));
+        };
+        const auto hi = [&](const unsigned int d) {
+          return static_cast<std::int64_t>(
+            std::floor(std::max(a[d], b[d]) / bucket_size));
+        };
+        for (std::int64_t ix = lo(0); ix <= hi(0); ++ix)
+          for (std::int64_t iy = lo(1); iy <= hi(1); ++iy)
+            buckets[key(ix, iy)].push_back(i);
       }
-    return best;
+  }
+
+
+
+  template <int dim>
+  std::int64_t
+  OutlineSearch<dim>::key(const std::int64_t i, const std::int64_t j)
+  {
+    return (i << 32) ^ (j & 0xffffffff);
+  }
+
+
+
+  template <int dim>
+  void
+  OutlineSearch<dim>::segments_near(const Point<dim>          &center,
+                                    const double               radius,
+                                    std::vector<unsigned int> &segments) const
+  {
+    segments.clear();
+    const auto lo = [&](const unsigned int d) {
+      return static_cast<std::int64_t>(
+        std::floor((center[d] - radius) / bucket_size));
+    };
+    const auto hi = [&](const unsigned int d) {
+      return static_cast<std::int64_t>(
+        std::floor((center[d] + radius) / bucket_size));
+    };
+    for (std::int64_t ix = lo(0); ix <= hi(0); ++ix)
+      for (std::int64_t iy = lo(1); iy <= hi(1); ++iy)
+        {
+          const auto it = buckets.find(key(ix, iy));
+          if (it != buckets.end())
+            segments.insert(segments.end(),
+                            it->second.begin(),
+                            it->second.end());
+        }
+    std::sort(segments.begin(), segments.end());
+    segments.erase(std::unique(segments.begin(), segments.end()),
+                   segments.end());
+  }
+
+
+
+  template <int dim>
+  double
+  OutlineSearch<dim>::nearest_crossing(
+    const Point<dim>                &origin,
+    const Tensor<1, dim>            &direction,
+    const std::vector<unsigned int> &segments,
+    const double                     guaranteed) const
+  {
+    // Every crossing on a segment outside the square has |t| above the
+    // guaranteed distance: a nearer one among the segments is the nearest
+    // of all.
+    const double best = outline->nearest_crossing(origin, direction, segments);
+    if (std::abs(best) <= guaranteed)
+      return best;
+    return outline->nearest_crossing(origin, direction);
+  }
+
+
+
+  template <int dim>
+  double
+  OutlineSearch<dim>::nearest_crossing(const Point<dim>     &origin,
+                                       const Tensor<1, dim> &direction,
+                                       const double          radius) const
+  {
+    segments_near(origin, radius, candidates);
+    return nearest_crossing(origin, direction, candidates, radius);
   }
 
 
@@ -187,4 +315,6 @@ namespace mpmcd
 
   template class Outline<2>;
   template class Outline<3>;
+  template class OutlineSearch<2>;
+  template class OutlineSearch<3>;
 } // namespace mpmcd

@@ -368,6 +368,15 @@ namespace mpmcd
           entries.emplace_back(fields[b].dofs.global_node(k), b, k);
     std::sort(entries.begin(), entries.end());
 
+    // The outlines' segments by cells: a gap query looks at the segments
+    // within two cells first.
+    std::vector<OutlineSearch<dim>> search;
+    search.reserve(fields.size());
+    for (unsigned int b = 0; b < fields.size(); ++b)
+      search.emplace_back(outlines[b], h);
+    const double              radius = 2 * h;
+    std::vector<unsigned int> near_a, near_b;
+
     // The unit outward normal of body b at compact node k, or zero.
     const auto outward = [&](const unsigned int b, const unsigned int k) {
       Tensor<1, dim> g;
@@ -402,8 +411,12 @@ namespace mpmcd
               n /= norm;
 
               // Activation by the geometric gap between the outlines.
-              const double t_a = outlines[a].nearest_crossing(x, n);
-              const double t_b = outlines[b].nearest_crossing(x, n);
+              search[a].segments_near(x, radius, near_a);
+              search[b].segments_near(x, radius, near_b);
+              const double t_a =
+                search[a].nearest_crossing(x, n, near_a, radius);
+              const double t_b =
+                search[b].nearest_crossing(x, n, near_b, radius);
               if (!std::isfinite(t_a) || !std::isfinite(t_b))
                 continue;
               double gap = t_a - t_b;
@@ -423,8 +436,12 @@ namespace mpmcd
                         const Point<dim> y = x + side * k *
                                                    parameters.gap_patch /
                                                    n_side * h * tangent;
-                        const double s_a = outlines[a].nearest_crossing(y, n);
-                        const double s_b = outlines[b].nearest_crossing(y, n);
+                        // y lies within 'Gap patch' cells of x.
+                        const double sure = radius - parameters.gap_patch * h;
+                        const double s_a =
+                          search[a].nearest_crossing(y, n, near_a, sure);
+                        const double s_b =
+                          search[b].nearest_crossing(y, n, near_b, sure);
                         if (std::isfinite(s_a) && std::isfinite(s_b))
                           gap = std::min(gap, s_a - s_b);
                       }

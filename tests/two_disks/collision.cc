@@ -8,9 +8,9 @@
 //    disks part again;
 //  * the head-on case with unequal speeds with disk 1 rigid ('Bodies/Body
 //    1/Rigid': three degrees of freedom, in the same contact solve as the
-//    soft disk): the same checks (the oblique case with friction against a
-//    rigid disk gains 3.1% of energy while they touch and is not asserted:
-//    see doc/design.md, known limitations);
+//    soft disk), and the oblique case with friction against the rigid disk:
+//    the same checks (with the gap at the node only, 'Contact/Gap patch =
+//    0', the oblique one gained 3.1% of energy while they touched);
 //  * in every case no material point of one disk ever lies inside the other
 //    disk's outline polygon (crossing-number test against the moved
 //    outline, every step), and the kinetic plus strain energy never exceeds
@@ -162,6 +162,14 @@ main(int argc, char *argv[])
                              "1.8e-3, 6e-4",
                              "0",
                              "rigid_unequal",
+                             false,
+                             "true"},
+                        Case{"soft against rigid, oblique (b = R/2), friction "
+                             "0.5",
+                             "-1, 0",
+                             "1.8e-3, 8.5e-4",
+                             "0.5",
+                             "rigid_oblique",
                              false,
                              "true"}})
     {

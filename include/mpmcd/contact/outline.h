@@ -7,7 +7,9 @@
 
 #include <deal.II/particles/property_pool.h>
 
+#include <cstdint>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 namespace mpmcd
@@ -97,17 +99,98 @@ namespace mpmcd
                      const Tensor<1, dim> &direction) const;
 
     /**
+     * As nearest_crossing(), over the segments @p segments only (segment i
+     * runs from marker i to marker i + 1), in increasing order: the same
+     * result where the nearest crossing is among them.
+     */
+    double
+    nearest_crossing(const Point<dim>                &origin,
+                     const Tensor<1, dim>            &direction,
+                     const std::vector<unsigned int> &segments) const;
+
+    /**
      * Area enclosed by the outline (2D).
      */
     double
     enclosed_area() const;
 
   private:
+    /**
+     * Update @p best with the crossing of segment @p i, if it is nearer.
+     */
+    void
+    add_crossing(const unsigned int    i,
+                 const Point<dim>     &origin,
+                 const Tensor<1, dim> &direction,
+                 double               &best) const;
+
     std::vector<Point<dim>> points;
     /** See set_anchors(); empty if the markers are not attached. */
     std::vector<types::particle_index> anchor_ids;
     /** See set_anchors(). */
     std::vector<Tensor<1, dim>> anchor_offsets;
+  };
+
+  /**
+   * A bucket index of an outline's segments on square buckets of a given
+   * size, for many nearest_crossing() queries near the outline: a query
+   * looks at the segments within a radius of its origin and searches the
+   * whole outline only when the nearest crossing is not among them, so that
+   * it returns exactly what Outline::nearest_crossing() does. Holds a
+   * reference: valid while the outline's markers do not change.
+   */
+  template <int dim>
+  class OutlineSearch
+  {
+  public:
+    /**
+     * Index the segments of @p outline on buckets of size @p bucket_size.
+     */
+    OutlineSearch(const Outline<dim> &outline, const double bucket_size);
+
+    /**
+     * Outline::nearest_crossing(origin, direction), looking first at the
+     * segments within @p radius (in the max norm) of @p origin.
+     */
+    double
+    nearest_crossing(const Point<dim>     &origin,
+                     const Tensor<1, dim> &direction,
+                     const double          radius) const;
+
+    /**
+     * The segments whose buckets lie within @p radius (in the max norm) of
+     * @p center, in increasing order, into @p segments: every segment that
+     * reaches into that square is among them.
+     */
+    void
+    segments_near(const Point<dim>          &center,
+                  const double               radius,
+                  std::vector<unsigned int> &segments) const;
+
+    /**
+     * Outline::nearest_crossing(origin, direction) from the segments
+     * @p segments of segments_near(): their nearest crossing if its |t| is
+     * at most @p guaranteed (which must not exceed the radius of
+     * segments_near() less the max-norm distance of @p origin from its
+     * center), otherwise from the whole outline.
+     */
+    double
+    nearest_crossing(const Point<dim>                &origin,
+                     const Tensor<1, dim>            &direction,
+                     const std::vector<unsigned int> &segments,
+                     const double                     guaranteed) const;
+
+  private:
+    /** The bucket of a coordinate pair. */
+    static std::int64_t
+    key(const std::int64_t i, const std::int64_t j);
+
+    const Outline<dim> *outline;
+    double              bucket_size;
+    /** Segment indices per bucket, each in increasing order. */
+    std::unordered_map<std::int64_t, std::vector<unsigned int>> buckets;
+    /** The segments of a query. */
+    mutable std::vector<unsigned int> candidates;
   };
 } // namespace mpmcd
 
