@@ -222,7 +222,9 @@ def report(ctx, records, ref, levels, fig, end_time):
                 {r["mode"] for r in records if r["group"] == "adaptive"})),
             SIGMA_LEVELS, PHI_LO, PHI_TARGET), "",
         "Every run sets `Contact/Overlap recovery speed` = 0.5 m/s. "
-        "Without it (the default, no limit) the fixed 0.1 us runs stop on "
+        "With the gap measured at the node only (`Contact/Gap patch` = 0, "
+        "the only way before 2026-12-18; measured then) and without the "
+        "limit the fixed 0.1 us runs stopped on "
         "the energy check at t = 67 us (step 673, energy_excess 0.2505), "
         "and without the check they fail at t = 0.28 ms (step 2889: a "
         "nodal displacement beyond a cell), before phi = 0.95. The energy "
