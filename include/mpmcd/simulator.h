@@ -737,6 +737,20 @@ namespace mpmcd
     add_compliance_columns(const std::vector<unsigned int> &new_contacts);
 
     /**
+     * Sum the compliance entries @p values of every body over the ranks (each
+     * body's owner computed its own, the others hold zeros) and add
+     * (2/dt) times them to G: per body b in turn, the row-major block of
+     * @p rows[b] by @p columns[b].
+     */
+    void
+    add_compliance_blocks(
+      const std::vector<std::vector<std::pair<unsigned int, unsigned int>>>
+        &rows,
+      const std::vector<std::vector<std::pair<unsigned int, unsigned int>>>
+                          &columns,
+      std::vector<double> &values);
+
+    /**
      * The contact solve of a Newton iteration with 'Contact/Compliance = as
      * needed': Gauss-Seidel on the contacts whose columns are in G, which
      * are first those with a warm-start force or a free velocity below

@@ -561,20 +561,33 @@ namespace mpmcd
           }
         offset += m * m;
       }
+    add_compliance_blocks(directions, directions, values);
+  }
+
+
+
+  template <int dim>
+  void
+  Simulator<dim>::add_compliance_blocks(
+    const std::vector<std::vector<std::pair<unsigned int, unsigned int>>> &rows,
+    const std::vector<std::vector<std::pair<unsigned int, unsigned int>>>
+                        &columns,
+    std::vector<double> &values)
+  {
     if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 &&
         !values.empty())
       Utilities::MPI::sum(ArrayView<const double>(values.data(), values.size()),
                           mpi_communicator,
                           ArrayView<double>(values.data(), values.size()));
-
-    offset = 0;
+    std::size_t offset = 0;
     for (unsigned int b = 0; b < fields.size(); ++b)
       {
-        const unsigned int m = directions[b].size();
-        contact_problem.compliance.add(directions[b],
-                                       values.data() + offset,
-                                       2 / dt);
-        offset += m * m;
+        if (!columns[b].empty())
+          contact_problem.compliance.add(rows[b],
+                                         columns[b],
+                                         values.data() + offset,
+                                         2 / dt);
+        offset += rows[b].size() * columns[b].size();
       }
   }
 
@@ -675,22 +688,7 @@ namespace mpmcd
           }
         offset += m * m_new;
       }
-    if (Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 &&
-        !values.empty())
-      Utilities::MPI::sum(ArrayView<const double>(values.data(), values.size()),
-                          mpi_communicator,
-                          ArrayView<double>(values.data(), values.size()));
-
-    offset = 0;
-    for (unsigned int b = 0; b < fields.size(); ++b)
-      {
-        if (!columns[b].empty())
-          contact_problem.compliance.add(rows[b],
-                                         columns[b],
-                                         values.data() + offset,
-                                         2 / dt);
-        offset += rows[b].size() * columns[b].size();
-      }
+    add_compliance_blocks(rows, columns, values);
     for (const unsigned int c : new_contacts)
       contact_in_compliance[c] = true;
   }
