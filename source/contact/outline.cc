@@ -285,18 +285,6 @@ namespace mpmcd
 
   template <int dim>
   double
-  OutlineSearch<dim>::nearest_crossing(const Point<dim>     &origin,
-                                       const Tensor<1, dim> &direction,
-                                       const double          radius) const
-  {
-    segments_near(origin, radius, candidates);
-    return nearest_crossing(origin, direction, candidates, radius);
-  }
-
-
-
-  template <int dim>
-  double
   Outline<dim>::enclosed_area() const
   {
     AssertThrow(dim == 2, ExcNotImplemented());

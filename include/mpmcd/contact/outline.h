@@ -149,15 +149,6 @@ namespace mpmcd
     OutlineSearch(const Outline<dim> &outline, const double bucket_size);
 
     /**
-     * Outline::nearest_crossing(origin, direction), looking first at the
-     * segments within @p radius (in the max norm) of @p origin.
-     */
-    double
-    nearest_crossing(const Point<dim>     &origin,
-                     const Tensor<1, dim> &direction,
-                     const double          radius) const;
-
-    /**
      * The segments whose buckets lie within @p radius (in the max norm) of
      * @p center, in increasing order, into @p segments: every segment that
      * reaches into that square is among them.
@@ -189,8 +180,6 @@ namespace mpmcd
     double              bucket_size;
     /** Segment indices per bucket, each in increasing order. */
     std::unordered_map<std::int64_t, std::vector<unsigned int>> buckets;
-    /** The segments of a query. */
-    mutable std::vector<unsigned int> candidates;
   };
 } // namespace mpmcd
 
