@@ -1000,6 +1000,11 @@ namespace mpmcd
     BackgroundGrid<dim>             grid;
     Particles::ParticleHandler<dim> particle_handler;
     std::vector<Outline<dim>>       outlines;
+    /**
+     * A bucket index of each outline for the gap queries of
+     * find_contacts(), built there (valid while the outlines do not move).
+     */
+    std::vector<OutlineSearch<dim>> outline_searches;
     types::particle_index           n_initial_particles;
 
     std::vector<BodyField<dim>> fields;

@@ -97,6 +97,32 @@ namespace mpmcd
 
 
   template <int dim>
+  void
+  BodyDofs<dim>::compact_nodes(const NodeIndex   *global_nodes,
+                               const unsigned int n,
+                               unsigned int      *compact) const
+  {
+    auto from = nodes.begin();
+    for (unsigned int v = 0; v < n; ++v)
+      {
+        Assert(v == 0 || global_nodes[v] > global_nodes[v - 1],
+               ExcMessage("The nodes must be given in increasing order."));
+        auto it = from;
+        if (it == nodes.end() || *it != global_nodes[v])
+          it = std::lower_bound(from, nodes.end(), global_nodes[v]);
+        if (it == nodes.end() || *it != global_nodes[v])
+          compact[v] = numbers::invalid_unsigned_int;
+        else
+          {
+            compact[v] = it - nodes.begin();
+            from       = it + 1;
+          }
+      }
+  }
+
+
+
+  template <int dim>
   NodeIndex
   BodyDofs<dim>::global_node(const unsigned int k) const
   {

@@ -140,12 +140,22 @@ namespace mpmcd
     const auto cross = [](const Tensor<1, dim> &a, const Tensor<1, dim> &b) {
       return a[0] * b[1] - a[1] * b[0];
     };
-    const unsigned int   n     = points.size();
-    const Point<dim>    &p     = points[i];
-    const Tensor<1, dim> e     = points[(i + 1) % n] - p;
-    const Tensor<1, dim> w     = p - origin;
-    const double         denom = cross(direction, e);
-    const double         scale = e.norm();
+    const Point<dim>    &p = points[i];
+    const Point<dim>    &q = points[i + 1 < points.size() ? i + 1 : 0];
+    const Tensor<1, dim> w = p - origin;
+    const Tensor<1, dim> e = q - p;
+    // Both ends on one side of the line, farther from it than the
+    // tolerances below allow: no crossing (s < -1e-12 or s > 1 + 1e-12, and
+    // not along the line, as |cross(d, e)| <= |d|_1 |e|_1 and |d| = 1),
+    // decided without the divisions.
+    const double c_p   = cross(w, direction);
+    const double c_q   = cross(q - origin, direction);
+    const double bound = 1e-12 * (std::abs(e[0]) + std::abs(e[1])) *
+                         (std::abs(direction[0]) + std::abs(direction[1]));
+    if ((c_p > bound && c_q > bound) || (c_p < -bound && c_q < -bound))
+      return;
+    const double denom = cross(direction, e);
+    const double scale = e.norm();
     if (std::abs(denom) <= 1e-12 * scale)
       {
         // A segment along the line: its end points are crossings.
@@ -204,31 +214,61 @@ namespace mpmcd
     Assert(bucket_size > 0, ExcInternalError());
     const auto        &p = outline.markers();
     const unsigned int n = p.size();
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int d = 0; d < 2; ++d)
       {
-        const Point<dim> &a  = p[i];
-        const Point<dim> &b  = p[(i + 1) % n];
-        const auto        lo = [&](const unsigned int d) {
-          return static_cast<std::int64_t>(
-            std::floor(std::min(a[d], b[d]) / bucket_size));
-        };
-        const auto hi = [&](const unsigned int d) {
-          return static_cast<std::int64_t>(
-            std::floor(std::max(a[d], b[d]) / bucket_size));
-        };
-        for (std::int64_t ix = lo(0); ix <= hi(0); ++ix)
-          for (std::int64_t iy = lo(1); iy <= hi(1); ++iy)
-            buckets[key(ix, iy)].push_back(i);
+        lowest[d]    = 0;
+        n_buckets[d] = 0;
       }
+    first.assign(1, 0);
+    if (n == 0)
+      return;
+    std::int64_t highest[2];
+    for (unsigned int d = 0; d < 2; ++d)
+      {
+        lowest[d] = highest[d] = bucket(p[0][d], d);
+        for (const auto &x : p)
+          {
+            const std::int64_t k = bucket(x[d], d);
+            lowest[d]            = std::min(lowest[d], k);
+            highest[d]           = std::max(highest[d], k);
+          }
+        n_buckets[d] = highest[d] - lowest[d] + 1;
+      }
+
+    // The buckets each segment's bounding box covers, counted, then filled
+    // in the order of the segments.
+    const auto for_each_bucket = [&](const unsigned int i, const auto &f) {
+      const Point<dim>  &a  = p[i];
+      const Point<dim>  &b  = p[i + 1 < n ? i + 1 : 0];
+      const std::int64_t x0 = bucket(std::min(a[0], b[0]), 0) - lowest[0];
+      const std::int64_t x1 = bucket(std::max(a[0], b[0]), 0) - lowest[0];
+      const std::int64_t y0 = bucket(std::min(a[1], b[1]), 1) - lowest[1];
+      const std::int64_t y1 = bucket(std::max(a[1], b[1]), 1) - lowest[1];
+      for (std::int64_t iy = y0; iy <= y1; ++iy)
+        for (std::int64_t ix = x0; ix <= x1; ++ix)
+          f(ix + n_buckets[0] * iy);
+    };
+    first.assign(n_buckets[0] * n_buckets[1] + 1, 0);
+    for (unsigned int i = 0; i < n; ++i)
+      for_each_bucket(i, [&](const std::int64_t k) { ++first[k + 1]; });
+    for (std::size_t k = 1; k < first.size(); ++k)
+      first[k] += first[k - 1];
+    bucket_segments.resize(first.back());
+    std::vector<unsigned int> next(first.begin(), first.end() - 1);
+    for (unsigned int i = 0; i < n; ++i)
+      for_each_bucket(i, [&](const std::int64_t k) {
+        bucket_segments[next[k]++] = i;
+      });
   }
 
 
 
   template <int dim>
   std::int64_t
-  OutlineSearch<dim>::key(const std::int64_t i, const std::int64_t j)
+  OutlineSearch<dim>::bucket(const double x, const unsigned int d) const
   {
-    return (i << 32) ^ (j & 0xffffffff);
+    (void)d;
+    return static_cast<std::int64_t>(std::floor(x / bucket_size));
   }
 
 
@@ -237,29 +277,61 @@ namespace mpmcd
   void
   OutlineSearch<dim>::segments_near(const Point<dim>          &center,
                                     const double               radius,
+                                    std::vector<unsigned int> &near) const
+  {
+    near.clear();
+    if (n_buckets[0] == 0)
+      return;
+    std::int64_t lo[2], hi[2];
+    for (unsigned int d = 0; d < 2; ++d)
+      {
+        lo[d] =
+          std::max<std::int64_t>(bucket(center[d] - radius, d) - lowest[d], 0);
+        hi[d] =
+          std::min<std::int64_t>(bucket(center[d] + radius, d) - lowest[d],
+                                 n_buckets[d] - 1);
+      }
+    for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
+      for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix)
+        {
+          const std::int64_t k = ix + n_buckets[0] * iy;
+          near.insert(near.end(),
+                      bucket_segments.begin() + first[k],
+                      bucket_segments.begin() + first[k + 1]);
+        }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+  }
+
+
+
+  template <int dim>
+  void
+  OutlineSearch<dim>::keep_in_strip(const Point<dim>          &center,
+                                    const Tensor<1, dim>      &direction,
+                                    const double               half_width,
                                     std::vector<unsigned int> &segments) const
   {
-    segments.clear();
-    const auto lo = [&](const unsigned int d) {
-      return static_cast<std::int64_t>(
-        std::floor((center[d] - radius) / bucket_size));
-    };
-    const auto hi = [&](const unsigned int d) {
-      return static_cast<std::int64_t>(
-        std::floor((center[d] + radius) / bucket_size));
-    };
-    for (std::int64_t ix = lo(0); ix <= hi(0); ++ix)
-      for (std::int64_t iy = lo(1); iy <= hi(1); ++iy)
-        {
-          const auto it = buckets.find(key(ix, iy));
-          if (it != buckets.end())
-            segments.insert(segments.end(),
-                            it->second.begin(),
-                            it->second.end());
-        }
-    std::sort(segments.begin(), segments.end());
-    segments.erase(std::unique(segments.begin(), segments.end()),
-                   segments.end());
+    Tensor<1, dim> tangent;
+    tangent[0]              = -direction[1];
+    tangent[1]              = direction[0];
+    const auto        &p    = outline->markers();
+    const unsigned int n    = p.size();
+    unsigned int       kept = 0;
+    for (const unsigned int i : segments)
+      {
+        const Point<dim> &a   = p[i];
+        const Point<dim> &b   = p[i + 1 < n ? i + 1 : 0];
+        const double      t_a = (a - center) * tangent;
+        const double      t_b = (b - center) * tangent;
+        // A margin for the crossings add_crossing() accepts just beyond a
+        // segment's ends, and for round-off.
+        const double w = half_width * (1 + 1e-9) +
+                         1e-9 * (std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]));
+        if (std::max(t_a, t_b) >= -w && std::min(t_a, t_b) <= w)
+          segments[kept++] = i;
+      }
+    segments.resize(kept);
   }
 
 

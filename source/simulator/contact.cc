@@ -15,6 +15,12 @@ namespace mpmcd
   {
     contacts.clear();
     contact_sweeps = 0;
+    // The outlines' segments on buckets of a cell: a gap query looks at the
+    // segments within two cells first.
+    outline_searches.clear();
+    if (fields.size() > 1 || parameters.walls.size() > 0)
+      for (unsigned int b = 0; b < fields.size(); ++b)
+        outline_searches.emplace_back(outlines[b], grid.cell_size());
     for (unsigned int b = 0; b < fields.size(); ++b)
       for (unsigned int w = 0; w < parameters.walls.size(); ++w)
         if (parameters.wall_contacts == "outline")
@@ -263,7 +269,8 @@ namespace mpmcd
     // velocity is interpolated linearly between the crossings': the curved
     // outline does not sag between grid lines, and where it does not touch
     // in between, the extra points are redundant.
-    const unsigned int per_cell = parameters.wall_points_per_cell;
+    const unsigned int        per_cell = parameters.wall_points_per_cell;
+    std::vector<unsigned int> near;
     for (unsigned int l = 0; l < crossing.size(); ++l)
       for (unsigned int q = 0; q < per_cell; ++q)
         {
@@ -282,7 +289,9 @@ namespace mpmcd
                 contact.nodes_a.emplace_back(k, xi * weight);
             }
 
-          const double gap = outlines[b].nearest_crossing(x, n);
+          outline_searches[b].segments_near(x, 2 * h, near);
+          const double gap =
+            outline_searches[b].nearest_crossing(x, n, near, 2 * h);
           if (!std::isfinite(gap) || gap > parameters.activation_distance * h)
             continue;
 
@@ -368,12 +377,7 @@ namespace mpmcd
           entries.emplace_back(fields[b].dofs.global_node(k), b, k);
     std::sort(entries.begin(), entries.end());
 
-    // The outlines' segments by cells: a gap query looks at the segments
-    // within two cells first.
-    std::vector<OutlineSearch<dim>> search;
-    search.reserve(fields.size());
-    for (unsigned int b = 0; b < fields.size(); ++b)
-      search.emplace_back(outlines[b], h);
+    const auto               &search = outline_searches;
     const double              radius = 2 * h;
     std::vector<unsigned int> near_a, near_b;
 
@@ -411,8 +415,12 @@ namespace mpmcd
               n /= norm;
 
               // Activation by the geometric gap between the outlines.
+              // Only the segments that a line of the patch can cross.
               search[a].segments_near(x, radius, near_a);
               search[b].segments_near(x, radius, near_b);
+              const double half_width = parameters.gap_patch * h;
+              search[a].keep_in_strip(x, n, half_width, near_a);
+              search[b].keep_in_strip(x, n, half_width, near_b);
               const double t_a =
                 search[a].nearest_crossing(x, n, near_a, radius);
               const double t_b =

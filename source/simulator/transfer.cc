@@ -156,12 +156,13 @@ namespace mpmcd
       {
         const unsigned int i = particle.get_local_index();
         PointCache<dim>   &c = cache[i];
+        // point_support() gives the nodes in increasing order.
+        fields[c.body].dofs.compact_nodes(support_nodes[i].data(),
+                                          c.n_nodes,
+                                          c.nodes.data());
         for (unsigned int v = 0; v < c.n_nodes; ++v)
-          {
-            c.nodes[v] = fields[c.body].dofs.node(support_nodes[i][v]);
-            Assert(c.nodes[v] != numbers::invalid_unsigned_int,
-                   ExcInternalError());
-          }
+          Assert(c.nodes[v] != numbers::invalid_unsigned_int,
+                 ExcInternalError());
       }
   }
 
@@ -435,28 +436,34 @@ namespace mpmcd
   Simulator<dim>::move_anchored_outlines()
   {
     using P = PointProperty<dim>;
-    // Slots of the anchor points, the same on every rank.
-    std::map<types::particle_index, unsigned int> slot;
+    // Slots of the anchor points in the order of their ids, the same on
+    // every rank; slot[id] for the ids up to the largest anchor's.
+    std::vector<types::particle_index> ids;
     for (const auto &outline : outlines)
       if (outline.has_anchors())
-        for (const auto id : outline.anchors())
-          slot.emplace(id, 0);
-    if (slot.empty())
+        ids.insert(ids.end(),
+                   outline.anchors().begin(),
+                   outline.anchors().end());
+    if (ids.empty())
       return;
-    unsigned int n = 0;
-    for (auto &entry : slot)
-      entry.second = n++;
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    const unsigned int        n = ids.size();
+    std::vector<unsigned int> slot(ids.back() + 1,
+                                   numbers::invalid_unsigned_int);
+    for (unsigned int k = 0; k < n; ++k)
+      slot[ids[k]] = k;
 
     // Location and deformation gradient of each anchor, from its owner.
     constexpr unsigned int width = dim + dim * dim;
     std::vector<double>    local(n * width, 0.), state(n * width, 0.);
     for (const auto &particle : particle_handler)
       {
-        const auto it = slot.find(particle.get_id());
-        if (it == slot.end())
+        const types::particle_index id = particle.get_id();
+        if (id >= slot.size() || slot[id] == numbers::invalid_unsigned_int)
           continue;
         const auto props = particle.get_properties();
-        double    *s     = &local[it->second * width];
+        double    *s     = &local[slot[id] * width];
         for (unsigned int d = 0; d < dim; ++d)
           s[d] = particle.get_location()[d];
         for (unsigned int k = 0; k < dim * dim; ++k)
@@ -467,7 +474,9 @@ namespace mpmcd
                         ArrayView<double>(state.data(), state.size()));
     const auto anchor =
       [&](const types::particle_index id, Point<dim> &x, Tensor<2, dim> &F) {
-        const double *s = &state[slot.at(id) * width];
+        Assert(id < slot.size() && slot[id] != numbers::invalid_unsigned_int,
+               ExcInternalError());
+        const double *s = &state[slot[id] * width];
         for (unsigned int d = 0; d < dim; ++d)
           x[d] = s[d];
         for (unsigned int d = 0; d < dim; ++d)

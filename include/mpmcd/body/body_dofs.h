@@ -69,6 +69,18 @@ namespace mpmcd
     node(const NodeIndex global_node) const;
 
     /**
+     * The compact indices of the @p n global nodes @p global_nodes, given
+     * in increasing order, into @p compact (as node() does for each, at
+     * the cost of a search from the previous one; a node that follows its
+     * predecessor in the grid's numbering, as the next node of a row does,
+     * costs one comparison).
+     */
+    void
+    compact_nodes(const NodeIndex   *global_nodes,
+                  const unsigned int n,
+                  unsigned int      *compact) const;
+
+    /**
      * Global node of compact node @p k.
      */
     NodeIndex

@@ -9,7 +9,6 @@
 
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 #include <vector>
 
 namespace mpmcd
@@ -159,8 +158,23 @@ namespace mpmcd
                   std::vector<unsigned int> &segments) const;
 
     /**
+     * Remove from @p segments (of segments_near(), in increasing order)
+     * those that do not reach into the strip of half-width @p half_width
+     * about the line through @p center along the unit direction
+     * @p direction: no line along @p direction within the strip crosses
+     * them, so nearest_crossing() on such lines gives the same result
+     * without them.
+     */
+    void
+    keep_in_strip(const Point<dim>          &center,
+                  const Tensor<1, dim>      &direction,
+                  const double               half_width,
+                  std::vector<unsigned int> &segments) const;
+
+    /**
      * Outline::nearest_crossing(origin, direction) from the segments
-     * @p segments of segments_near(): their nearest crossing if its |t| is
+     * @p segments of segments_near() (or of keep_in_strip() for a strip
+     * that holds @p origin): their nearest crossing if its |t| is
      * at most @p guaranteed (which must not exceed the radius of
      * segments_near() less the max-norm distance of @p origin from its
      * center), otherwise from the whole outline.
@@ -172,14 +186,23 @@ namespace mpmcd
                      const double                     guaranteed) const;
 
   private:
-    /** The bucket of a coordinate pair. */
-    static std::int64_t
-    key(const std::int64_t i, const std::int64_t j);
+    /** The bucket index of a coordinate in direction @p d. */
+    std::int64_t
+    bucket(const double x, const unsigned int d) const;
 
     const Outline<dim> *outline;
     double              bucket_size;
-    /** Segment indices per bucket, each in increasing order. */
-    std::unordered_map<std::int64_t, std::vector<unsigned int>> buckets;
+    /**
+     * The buckets cover the outline's bounding box: lowest bucket index
+     * and number of buckets in each direction.
+     */
+    std::int64_t lowest[2], n_buckets[2];
+    /**
+     * Bucket k (k = i + n_buckets[0] j) holds the segments
+     * bucket_segments[first[k]] to bucket_segments[first[k + 1] - 1], in
+     * increasing order.
+     */
+    std::vector<unsigned int> first, bucket_segments;
   };
 } // namespace mpmcd
 

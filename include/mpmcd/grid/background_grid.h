@@ -178,7 +178,8 @@ namespace mpmcd
 
     /**
      * The nodes that the shape functions of a material point at @p p reach,
-     * with the values and gradients there; returns their number. With
+     * in increasing order of their index, with the values and gradients
+     * there; returns their number. With
      * @p half_width = 0 these are the Q1 functions of the cell that contains
      * @p p (its 2^dim nodes). With @p half_width = lp > 0 they are the uGIMP
      * functions (Bardenhagen and Kober 2004) of a point whose domain is the
