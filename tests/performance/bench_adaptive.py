@@ -22,6 +22,9 @@ with the fixed-step run's (Newton's method) at SIGMA_LEVELS log-spaced
 stresses between those that the fixed run first reaches at phi = PHI_LO and
 at phi = 0.95:
     error = max over the levels of |phi_run(sigma) / phi_fixed(sigma) - 1|.
+Two supplementary measures (the target is judged on the first): the same
+on the top stress averaged over AVERAGE_WINDOW before each row, and the
+largest |phi_run(t) / phi_fixed(t) - 1|.
 """
 
 import math
@@ -43,8 +46,10 @@ END_TIME = 3.6e-4           # phi ~ 0.955 frictionless
 PHI_TARGET = 0.95
 PHI_LO = 0.85
 SIGMA_LEVELS = 25
+# the window of the averaged stress, a supplementary measure (see report)
+AVERAGE_WINDOW = 1e-5
 FIXED_MODES = ["every iteration", "when needed"]
-MAX_STEPS = [2e-6, 2.5e-6, 3e-6, 5e-6]
+MAX_STEPS = [1e-6, 1.5e-6, 2e-6, 2.5e-6, 3e-6, 5e-6]
 ADAPTIVE_MODES = ["every iteration", "when needed"]
 TARGET_SPEEDUP = 20
 TARGET_ERROR = 0.01
@@ -55,7 +60,8 @@ CSV_COLUMNS = ["group", "mode", "max_dt", "status", "message", "wall_s",
                "cpu_s", "steps", "newton_mean", "newton_max", "sweeps_mean",
                "dofs_mean", "phi_end", "eps_end", "t_phi", "wall_to_phi",
                "energy_excess_end", "energy_excess_max",
-               "error", "speedup", "speedup_kept", "step_compute_s", "load", "exe_time",
+               "error", "error_averaged", "error_phi_t", "speedup",
+               "speedup_kept", "step_compute_s", "load", "exe_time",
                "settings"]
 
 
@@ -94,6 +100,34 @@ def first_passage(stats, sigma):
     return np.array(out)
 
 
+def averaged_stress(stats, window):
+    """The top stress averaged over the time @p window before each row
+    (over the run so far where it is shorter), from its trapezoidal
+    integral: the quasi-static stress without the impacts' peaks, the same
+    for rows 0.1 us or 2 us apart."""
+    t = np.asarray(stats["time"], dtype=float)
+    s = np.asarray(stats["top_stress"], dtype=float)
+    integral = np.concatenate(([0.], np.cumsum(0.5 * (s[1:] + s[:-1])
+                                                * np.diff(t))))
+    start = np.maximum(t - window, t[0])
+    before = np.interp(start, t, integral)
+    span = t - start
+    out = s.copy()
+    mask = span > 0
+    out[mask] = (integral[mask] - before[mask]) / span[mask]
+    return out
+
+
+def phi_t_error(stats, ref):
+    """Largest |phi(t) / phi_ref(t) - 1| at the run's rows, phi_ref
+    interpolated in time."""
+    t = np.asarray(stats["time"], dtype=float)
+    keep = t <= ref["time"][-1]
+    phi_ref = np.interp(t[keep], ref["time"], ref["packing_fraction"])
+    return float(np.max(np.abs(stats["packing_fraction"][keep] / phi_ref
+                               - 1)))
+
+
 def stress_at_phi(stats, target):
     """The top stress at the first row where phi reaches @p target."""
     phi = stats["packing_fraction"]
@@ -117,6 +151,7 @@ def finish(rec):
         rec["energy_excess_end"] = float(e[-1])
         rec["energy_excess_max"] = float(np.max(e))
     rec["error"] = rec["speedup"] = rec["speedup_kept"] = float("nan")
+    rec["error_averaged"] = rec["error_phi_t"] = float("nan")
     return rec
 
 
@@ -147,12 +182,30 @@ def main(ctx):
             lo, hi = max(float(np.max(s)) * 0.1, 1.0), float(np.max(s))
         levels = np.geomspace(lo, hi, SIGMA_LEVELS)
         phi_ref = first_passage(ref["stats"], levels)
+        # the same on the stress averaged over AVERAGE_WINDOW
+        smooth_ref = dict(ref["stats"])
+        smooth_ref["top_stress"] = averaged_stress(ref["stats"],
+                                                   AVERAGE_WINDOW)
+        lo_s = stress_at_phi(smooth_ref, PHI_LO)
+        hi_s = stress_at_phi(smooth_ref, PHI_TARGET)
+        smooth_levels = np.geomspace(lo_s, hi_s, SIGMA_LEVELS) \
+            if math.isfinite(lo_s) and math.isfinite(hi_s) and lo_s > 0 \
+            else levels
+        phi_smooth_ref = first_passage(smooth_ref, smooth_levels)
         for r in records:
             if r["status"] != "ok":
                 continue
             phi = first_passage(r["stats"], levels)
             r["error"] = float(np.nanmax(np.abs(phi / phi_ref - 1))) \
                 if np.any(np.isfinite(phi)) else float("nan")
+            smooth = dict(r["stats"])
+            smooth["top_stress"] = averaged_stress(r["stats"],
+                                                   AVERAGE_WINDOW)
+            phi_s = first_passage(smooth, smooth_levels)
+            r["error_averaged"] = float(np.nanmax(np.abs(
+                phi_s / phi_smooth_ref - 1))) \
+                if np.any(np.isfinite(phi_s)) else float("nan")
+            r["error_phi_t"] = phi_t_error(r["stats"], ref["stats"])
             r["speedup"] = ref["wall_s"] / r["wall_s"]
             fast = [f for f in records if f["group"] == "fixed"
                     and f["mode"] == "when needed" and f["status"] == "ok"]
@@ -242,6 +295,20 @@ def report(ctx, records, ref, levels, fig, end_time):
     if levels is not None:
         lines += ["Stresses compared: %s to %s Pa." % (fmt(levels[0]),
                                                       fmt(levels[-1])), ""]
+    lines += [
+        "Two more measures, supplementary (the target is judged on the "
+        "first one): the same first passage of the top stress averaged "
+        "over the %g us before each row (the quasi-static stress without "
+        "the impacts' peaks, which a run on 2 us steps samples 20 times "
+        "more coarsely than one on 0.1 us steps; levels between its values "
+        "at phi = %g and %g of the fixed run), and phi(t): the largest "
+        "relative difference of phi against the fixed run's at the same "
+        "time. The first-passage measure is ill-conditioned where the "
+        "stress sits on a plateau: there phi changes by a per cent or more "
+        "while the stress stays below the next level, so a few per cent "
+        "of stress in one peak moves the first passage by that much; "
+        "averaging takes out the peaks, not the plateaus."
+        % (AVERAGE_WINDOW * 1e6, PHI_LO, PHI_TARGET), ""]
     rows = []
     for r in records:
         rows.append([
@@ -253,6 +320,10 @@ def report(ctx, records, ref, levels, fig, end_time):
             fmt(r["phi_end"], 4), fmt(r["t_phi"]),
             fmt(r["energy_excess_max"]),
             pct(r["error"], 2) if math.isfinite(r["error"]) else "-",
+            pct(r["error_averaged"], 2)
+            if math.isfinite(r["error_averaged"]) else "-",
+            pct(r["error_phi_t"], 2)
+            if math.isfinite(r["error_phi_t"]) else "-",
             fmt(r["speedup"]) if math.isfinite(r["speedup"]) else "-",
             fmt(r["speedup_kept"]) if math.isfinite(r["speedup_kept"])
             else "-"])
@@ -260,7 +331,9 @@ def report(ctx, records, ref, levels, fig, end_time):
         ["steps", "tangent update", "status", "steps", "Newton/step",
          "wall", "phi at the end", "t where phi = 0.95 [s]",
          "largest energy_excess",
-         "phi(sigma) error", "speed-up against fixed (Newton)",
+         "phi(sigma) error", "phi(sigma) error, stress averaged over "
+         "%g us" % (AVERAGE_WINDOW * 1e6), "phi(t) error",
+         "speed-up against fixed (Newton)",
          "speed-up against fixed (when needed)"], rows), ""]
     good = [r for r in records if r["group"] == "adaptive"
             and r["status"] == "ok" and math.isfinite(r["speedup"])]
