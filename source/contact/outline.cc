@@ -225,10 +225,10 @@ namespace mpmcd
     std::int64_t highest[2];
     for (unsigned int d = 0; d < 2; ++d)
       {
-        lowest[d] = highest[d] = bucket(p[0][d], d);
+        lowest[d] = highest[d] = bucket(p[0][d]);
         for (const auto &x : p)
           {
-            const std::int64_t k = bucket(x[d], d);
+            const std::int64_t k = bucket(x[d]);
             lowest[d]            = std::min(lowest[d], k);
             highest[d]           = std::max(highest[d], k);
           }
@@ -240,10 +240,10 @@ namespace mpmcd
     const auto for_each_bucket = [&](const unsigned int i, const auto &f) {
       const Point<dim>  &a  = p[i];
       const Point<dim>  &b  = p[i + 1 < n ? i + 1 : 0];
-      const std::int64_t x0 = bucket(std::min(a[0], b[0]), 0) - lowest[0];
-      const std::int64_t x1 = bucket(std::max(a[0], b[0]), 0) - lowest[0];
-      const std::int64_t y0 = bucket(std::min(a[1], b[1]), 1) - lowest[1];
-      const std::int64_t y1 = bucket(std::max(a[1], b[1]), 1) - lowest[1];
+      const std::int64_t x0 = bucket(std::min(a[0], b[0])) - lowest[0];
+      const std::int64_t x1 = bucket(std::max(a[0], b[0])) - lowest[0];
+      const std::int64_t y0 = bucket(std::min(a[1], b[1])) - lowest[1];
+      const std::int64_t y1 = bucket(std::max(a[1], b[1])) - lowest[1];
       for (std::int64_t iy = y0; iy <= y1; ++iy)
         for (std::int64_t ix = x0; ix <= x1; ++ix)
           f(ix + n_buckets[0] * iy);
@@ -265,9 +265,8 @@ namespace mpmcd
 
   template <int dim>
   std::int64_t
-  OutlineSearch<dim>::bucket(const double x, const unsigned int d) const
+  OutlineSearch<dim>::bucket(const double x) const
   {
-    (void)d;
     return static_cast<std::int64_t>(std::floor(x / bucket_size));
   }
 
@@ -277,30 +276,30 @@ namespace mpmcd
   void
   OutlineSearch<dim>::segments_near(const Point<dim>          &center,
                                     const double               radius,
-                                    std::vector<unsigned int> &near) const
+                                    std::vector<unsigned int> &segments) const
   {
-    near.clear();
+    segments.clear();
     if (n_buckets[0] == 0)
       return;
     std::int64_t lo[2], hi[2];
     for (unsigned int d = 0; d < 2; ++d)
       {
         lo[d] =
-          std::max<std::int64_t>(bucket(center[d] - radius, d) - lowest[d], 0);
-        hi[d] =
-          std::min<std::int64_t>(bucket(center[d] + radius, d) - lowest[d],
-                                 n_buckets[d] - 1);
+          std::max<std::int64_t>(bucket(center[d] - radius) - lowest[d], 0);
+        hi[d] = std::min<std::int64_t>(bucket(center[d] + radius) - lowest[d],
+                                       n_buckets[d] - 1);
       }
     for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
       for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix)
         {
           const std::int64_t k = ix + n_buckets[0] * iy;
-          near.insert(near.end(),
-                      bucket_segments.begin() + first[k],
-                      bucket_segments.begin() + first[k + 1]);
+          segments.insert(segments.end(),
+                          bucket_segments.begin() + first[k],
+                          bucket_segments.begin() + first[k + 1]);
         }
-    std::sort(near.begin(), near.end());
-    near.erase(std::unique(near.begin(), near.end()), near.end());
+    std::sort(segments.begin(), segments.end());
+    segments.erase(std::unique(segments.begin(), segments.end()),
+                   segments.end());
   }
 
 

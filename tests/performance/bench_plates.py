@@ -45,13 +45,18 @@ CELL_SIZES = [5e-5, 2.5e-5]
 # (scene, outline motion, cell sizes, the fraction of END_TIME run) for
 # every step in TIME_STEPS. Two disks stacked without friction are an
 # unstable column: at h = R/10 the upper disk slid off the lower one from
-# d = 0.07 R (the force fell, then points left the grid at d = 0.076 R), so
-# they run to d = 0.06 R
+# d = 0.07 R (the force fell, then points left the grid at d = 0.076 R),
+# and with the gap over the node's patch (2026-12-18) points left the
+# grid at d = 0.048 R (R/10) and 0.056 R (R/20). The disks therefore touch with friction
+# TWO_DISK_FRICTION, which the symmetric solution does not engage (the
+# interface is a plane of symmetry: no relative slip), and run to
+# d = 0.06 R
 SCENES = [("one disk", "points", CELL_SIZES, 1.0),
           ("one disk, mu = 1", "points", CELL_SIZES[:1], 1.0),
           ("two disks", "points", CELL_SIZES, 0.3),
           ("one disk", "nodes", CELL_SIZES, 1.0)]
 TIME_STEPS = [2e-6]
+TWO_DISK_FRICTION = 0.5
 CHECK_D = [0.05, 0.1, 0.15, 0.2]
 WINDOW = 0.002
 # the push-out of overlaps limited to the plate's speed: without the limit
@@ -109,7 +114,9 @@ def make_run(scene, motion, h, dt, end_time):
                  ("Bodies/Body 1/Velocity", "0, -0.025")] + material(1) + \
                 [("Walls/bottom/Velocity", "0, 0.05"),
                  ("Walls/top/Point", "0, 2e-3"),
-                 ("Walls/top/Velocity", "0, -0.05")]
+                 ("Walls/top/Velocity", "0, -0.05"),
+                 ("Contact/Friction coefficient",
+                  "%g" % TWO_DISK_FRICTION)]
     sets += [("Contact/Overlap recovery speed", "%g" % RECOVERY_SPEED),
              ("Contact/Outline motion", motion),
              ("Time/Time step", "%.6g" % dt),
@@ -242,12 +249,16 @@ def report(ctx, records, ref, check_d, fig):
         "plate's approach, half the plates' approach; the top plate moves "
         "at 0.05 m/s); and two such disks stacked between the plates, both "
         "plates moving at 0.05 m/s (d: a quarter of the plates' approach; "
-        "by symmetry the disks' frictionless interface stays a plane and "
-        "each disk is the one disk between plates, so the same reference "
-        "holds for the contact between two deformable bodies, as long as "
-        "the column stands: without friction it is an unstable "
-        "equilibrium, and at h = R/10 the upper disk slid off the lower one "
-        "from d = 0.07 R); runs: %s; "
+        "by symmetry the disks' interface stays a plane without relative "
+        "slip and each disk is the one disk between plates, so the same "
+        "reference holds for the contact between two deformable bodies, as "
+        "long as the column stands: without friction it is an unstable "
+        "equilibrium, at h = R/10 the upper disk slid off the lower one "
+        "from d = 0.07 R, and with the gap over the node's patch its points "
+        "left the grid at d = 0.048 R (R/10) and 0.056 R (R/20); the disks "
+        "therefore touch with "
+        "`Contact/Friction coefficient` = %g, which the symmetric solution "
+        "does not engage); runs: %s; "
         "dt = %s. With `nodes` (the default) a marker next to the "
         "top plate follows a node where the disk has little mass, as the "
         "plate crosses a grid row, and is flung by cells in one step; the "
@@ -266,7 +277,7 @@ def report(ctx, records, ref, check_d, fig):
         "`tests/performance/results/plates_fem_stick.csv`, within 0.07%% "
         "of the frictionless curve; error = F / F_FEM - 1 "
         "at d = %s R, the largest in size." % (
-            RECOVERY_SPEED, ", ".join(
+            RECOVERY_SPEED, TWO_DISK_FRICTION, ", ".join(
                 "%s with `Contact/Outline motion` = `%s` at h = %s to "
                 "d = %g R" % (sc, m, ", ".join("R/%g" % round(R / h)
                                                for h in sizes), 0.2 * part)

@@ -186,9 +186,9 @@ namespace mpmcd
                      const double                     guaranteed) const;
 
   private:
-    /** The bucket index of a coordinate in direction @p d. */
+    /** The bucket index of a coordinate. */
     std::int64_t
-    bucket(const double x, const unsigned int d) const;
+    bucket(const double x) const;
 
     const Outline<dim> *outline;
     double              bucket_size;
