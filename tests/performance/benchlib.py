@@ -564,8 +564,9 @@ def machine_header(exe, started, finished, commit_start, records=()):
     if len(builds) == 1:
         build = "executable `%s` built %s" % (name, next(iter(builds)))
     else:
-        build = ("executable `%s` relinked during the benchmark (by work "
-                 "going on in the repository); runs per build: %s" % (
+        build = ("runs from more than one build of `%s` (relinked during "
+                 "the benchmark by work in the repository, or rows kept from "
+                 "an earlier run of it); runs per build: %s" % (
                      name, ", ".join("%s: %d" % kv
                                      for kv in sorted(builds.items()))))
     return "\n".join([
