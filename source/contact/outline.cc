@@ -159,7 +159,7 @@ namespace mpmcd
     if (std::abs(denom) <= 1e-12 * scale)
       {
         // A segment along the line: its end points are crossings.
-        if (std::abs(cross(w, direction)) <= 1e-12 * scale)
+        if (std::abs(c_p) <= 1e-12 * scale)
           for (const double t : {w * direction, (w + e) * direction})
             if (std::abs(t) < std::abs(best))
               best = t;
@@ -167,7 +167,7 @@ namespace mpmcd
       }
     // origin + t d = p + s e
     const double t = cross(w, e) / denom;
-    const double s = cross(w, direction) / denom;
+    const double s = c_p / denom;
     if (s >= -1e-12 && s <= 1 + 1e-12 && std::abs(t) < std::abs(best))
       best = t;
   }

@@ -377,8 +377,16 @@ namespace mpmcd
           entries.emplace_back(fields[b].dofs.global_node(k), b, k);
     std::sort(entries.begin(), entries.end());
 
-    const auto               &search = outline_searches;
-    const double              radius = 2 * h;
+    // The gap queries: the segments within 'radius' of the node, cut to the
+    // strip of the patch's lines, n_side lines on each side of the node's,
+    // which are within 'Gap patch' cells of it ('sure': see
+    // OutlineSearch::nearest_crossing()).
+    const auto        &search     = outline_searches;
+    const double       radius     = 2 * h;
+    const double       half_width = parameters.gap_patch * h;
+    const double       sure       = radius - half_width;
+    const unsigned int n_side =
+      static_cast<unsigned int>(std::ceil(parameters.gap_patch / 0.25 - 1e-9));
     std::vector<unsigned int> near_a, near_b;
 
     // The unit outward normal of body b at compact node k, or zero.
@@ -418,7 +426,6 @@ namespace mpmcd
               // Only the segments that a line of the patch can cross.
               search[a].segments_near(x, radius, near_a);
               search[b].segments_near(x, radius, near_b);
-              const double half_width = parameters.gap_patch * h;
               search[a].keep_in_strip(x, n, half_width, near_a);
               search[b].keep_in_strip(x, n, half_width, near_b);
               const double t_a =
@@ -434,18 +441,14 @@ namespace mpmcd
               if (parameters.gap_patch > 0)
                 {
                   Tensor<1, dim> tangent;
-                  tangent[0]                = -n[1];
-                  tangent[1]                = n[0];
-                  const unsigned int n_side = static_cast<unsigned int>(
-                    std::ceil(parameters.gap_patch / 0.25 - 1e-9));
+                  tangent[0] = -n[1];
+                  tangent[1] = n[0];
                   for (unsigned int k = 1; k <= n_side; ++k)
                     for (const double side : {-1., 1.})
                       {
                         const Point<dim> y = x + side * k *
                                                    parameters.gap_patch /
                                                    n_side * h * tangent;
-                        // y lies within 'Gap patch' cells of x.
-                        const double sure = radius - parameters.gap_patch * h;
                         const double s_a =
                           search[a].nearest_crossing(y, n, near_a, sure);
                         const double s_b =
