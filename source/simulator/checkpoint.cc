@@ -20,7 +20,7 @@ namespace mpmcd
   Simulator<dim>::checkpoint_due() const
   {
     if (parameters.checkpoint_interval > 0 &&
-        step % parameters.checkpoint_interval == 0)
+        clock.step() % parameters.checkpoint_interval == 0)
       return true;
     if (parameters.checkpoint_wall_time_interval > 0)
       {
@@ -56,23 +56,24 @@ namespace mpmcd
   void
   Simulator<dim>::serialize_replicated_state(Archive &ar)
   {
-    ar &time &dt &step &next_time_step &output_index &n_initial_particles;
-    ar &initial_box_height &newton_iterations &contact_sweeps &newton_halvings
-      &n_substeps &n_time_step_cuts &max_point_displacement;
+    ar                   &clock;
+    types::particle_index n_initial          = bodies.n_initial_points();
+    double                initial_box_height = walls.initial_box_height();
+    ar &n_initial        &initial_box_height;
+    bodies.set_n_initial_points(n_initial);
+    walls.set_initial_box_height(initial_box_height);
+    ar &counters.newton_iterations &counters.newton_halvings &counters
+      .max_point_displacement                                &contacts.n_sweeps;
 
-    for (auto &wall : wall_states)
-      ar &wall.point &wall.velocity;
+    for (unsigned int w = 0; w < walls.n_walls(); ++w)
+      ar &walls.state(w).point &walls.state(w).velocity;
 
-    for (auto &r : rigid_states)
-      ar &r.mass &r.inertia &r.center &r.velocity &r.angular_velocity &r
-        .acceleration &r.angular_acceleration &r.nodal_gram_inverse;
+    for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
+      ar &bodies.body(b).rigid_state;
 
-    ar &energy_balance.initial_energy &energy_balance.work &energy_balance
-      .exchanged &energy_balance.relative_excess &energy_balance
-      .time &energy_balance.mass_moment &energy_balance.wall_points;
-
-    for (auto &outline : outlines)
+    for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
       {
+        Outline<dim>                      &outline = bodies.body(b).outline;
         std::vector<Point<dim>>            markers = outline.markers();
         std::vector<types::particle_index> anchors = outline.anchors();
         std::vector<Tensor<1, dim>>        offsets;
@@ -87,31 +88,9 @@ namespace mpmcd
           }
       }
 
-    // The warm start of the contact solver, keyed by (body, body or wall,
-    // node).
-    std::vector<std::uint64_t>             keys;
-    std::vector<std::pair<double, double>> forces;
-    for (const auto &[key, f] : previous_forces)
-      {
-        keys.push_back(std::get<0>(key));
-        keys.push_back(std::get<1>(key));
-        keys.push_back(std::get<2>(key));
-        forces.push_back(f);
-      }
-    ar &keys &forces;
-    if (Archive::is_loading::value)
-      {
-        previous_forces.clear();
-        for (unsigned int i = 0; i < forces.size(); ++i)
-          previous_forces[{static_cast<unsigned int>(keys[3 * i]),
-                           static_cast<unsigned int>(keys[3 * i + 1]),
-                           static_cast<NodeIndex>(keys[3 * i + 2])}] =
-            forces[i];
-      }
-
-    ar                                                  &statistics;
-    ar &particle_records &grid_records &outline_records &contact_records;
-    ar &particle_xdmf_entries &grid_xdmf_entries        &contact_xdmf_entries;
+    // The warm start of the contact solver.
+    ar &contacts;
+    ar &postprocessor;
   }
 
 
@@ -120,20 +99,20 @@ namespace mpmcd
   void
   Simulator<dim>::write_checkpoint()
   {
-    TimerOutput::Scope t(*timer, "7 checkpoint");
+    TimerOutput::Scope t(*timer, "write_checkpoint");
     using P = PointProperty<dim>;
     // A restart factorises every tangent at its first step; so does the
     // run that goes on ('Solver/Tangent update = when needed').
-    renew_tangents = true;
+    bodies.renew_all_tangents();
 
     // The points of this rank in the order the handler holds them: id,
     // location, properties. Concatenated over the ranks, the order of the
     // points within each cell is the handler's, so that a restart sums in
     // the same order.
     std::vector<double> local;
-    local.reserve(particle_handler.n_locally_owned_particles() *
+    local.reserve(bodies.get_particle_handler().n_locally_owned_particles() *
                   (1 + dim + P::n_properties));
-    for (const auto &particle : particle_handler)
+    for (const auto &particle : bodies.get_particle_handler())
       {
         local.push_back(particle.get_id());
         for (unsigned int d = 0; d < dim; ++d)
@@ -173,10 +152,10 @@ namespace mpmcd
     failure = Utilities::MPI::broadcast(mpi_communicator, failure, 0);
     AssertThrow(failure.empty(), ExcMessage(failure));
     last_checkpoint_time = std::chrono::steady_clock::now();
-    last_checkpoint_step = step;
+    last_checkpoint_step = clock.step();
     if (parameters.progress)
-      pcout << "Checkpoint written at step " << step
-            << " (t = " << format_number(time)
+      pcout << "Checkpoint written at step " << clock.step()
+            << " (t = " << format_number(clock.time())
             << " s): " << checkpoint_filename(parameters.output_directory)
             << std::endl;
   }
@@ -226,7 +205,7 @@ namespace mpmcd
 
     const unsigned int per_point = 1 + dim + P::n_properties;
     AssertThrow(points.size() % per_point == 0 &&
-                  points.size() / per_point == n_initial_particles,
+                  points.size() / per_point == bodies.n_initial_points(),
                 ExcMessage("Cannot resume: the checkpoint '" + file +
                            "' holds a different number of material points "
                            "than the scene."));
@@ -244,8 +223,8 @@ namespace mpmcd
                   entry + per_point,
                   properties.begin() + i * P::n_properties);
       }
-    particle_handler.clear();
-    insert_points(positions, ids, properties);
+    bodies.get_particle_handler().clear();
+    bodies.insert_points(positions, ids, properties);
     // The partition of the run that wrote the checkpoint (on as many ranks
     // the same one), else a partition by the points.
     if (!partition_weights.empty() &&
@@ -256,26 +235,17 @@ namespace mpmcd
       }
     else
       balance_load(true);
-    AssertThrow(particle_handler.n_global_particles() == n,
+    AssertThrow(bodies.get_particle_handler().n_global_particles() == n,
                 ExcMessage("Cannot resume: some material points of '" + file +
                            "' lie outside the grid."));
-    last_checkpoint_step = step;
+    last_checkpoint_step = clock.step();
 
     // The output goes on from the checkpoint's step: statistics.csv holds
     // its rows up to there.
     prepare_output();
-    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      {
-        const std::string filename =
-          parameters.output_directory + "/statistics.csv";
-        std::ofstream out(filename);
-        statistics.write_header(out);
-        for (unsigned int r = 0; r < statistics.n_rows(); ++r)
-          statistics.write_row(out, r);
-        AssertThrow(out.good(), ExcMessage("Cannot write '" + filename + "'."));
-      }
-    pcout << "Resumed from " << file << " at step " << step
-          << " (t = " << format_number(time) << " s)." << std::endl;
+    postprocessor.rewrite_statistics_file();
+    pcout << "Resumed from " << file << " at step " << clock.step()
+          << " (t = " << format_number(clock.time()) << " s)." << std::endl;
   }
 
 

@@ -15,7 +15,7 @@ namespace mpmcd
     const double mine =
       grid.get_triangulation().n_locally_owned_active_cells() +
       double(parameters.point_weight) *
-        particle_handler.n_locally_owned_particles();
+        bodies.get_particle_handler().n_locally_owned_particles();
     const double largest = Utilities::MPI::max(mine, mpi_communicator);
     const double total   = Utilities::MPI::sum(mine, mpi_communicator);
     return total > 0 ? largest * n_ranks / total : 1.;
@@ -48,8 +48,8 @@ namespace mpmcd
     for (const auto &cell : grid.get_triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         weights[grid.cell_index(grid.cell_coordinates(cell->center()))] =
-          1 +
-          parameters.point_weight * particle_handler.n_particles_in_cell(cell);
+          1 + parameters.point_weight *
+                bodies.get_particle_handler().n_particles_in_cell(cell);
     partition_weights.resize(weights.size());
     Utilities::MPI::sum(ArrayView<const unsigned int>(weights.data(),
                                                       weights.size()),
@@ -58,7 +58,8 @@ namespace mpmcd
                                                 partition_weights.size()));
     repartition();
     if (parameters.progress && !initial)
-      pcout << "Step " << step << " (t = " << format_number(time)
+      pcout << "Step " << clock.step()
+            << " (t = " << format_number(clock.time())
             << " s): grid repartitioned, imbalance " << format_number(before)
             << " -> " << format_number(load_imbalance()) << std::endl;
   }
@@ -69,10 +70,10 @@ namespace mpmcd
   void
   Simulator<dim>::repartition()
   {
-    particle_handler.prepare_for_coarsening_and_refinement();
+    bodies.get_particle_handler().prepare_for_coarsening_and_refinement();
     grid.get_triangulation().repartition();
-    particle_handler.unpack_after_coarsening_and_refinement();
-    particle_handler.update_cached_numbers();
+    bodies.get_particle_handler().unpack_after_coarsening_and_refinement();
+    bodies.get_particle_handler().update_cached_numbers();
     ++repartitions;
   }
 

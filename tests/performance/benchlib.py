@@ -48,16 +48,17 @@ FIGURE_DIR = os.path.join(TOP, "doc", "benchmarks")
 SECTION_ORDER = ["hertz", "plates", "rolling", "compaction", "cost",
                  "adaptive", "scaling", "reproducible"]
 
-# The TimerOutput sections of mpmcd, in the order of a step.
-TIMER_SECTIONS = ["1 transfer to grid", "2 contact detection",
-                  "3 assembly and factorisation", "3 linear solve",
-                  "4 contact compliance", "4 contact solve",
-                  "5 transfer to points", "6 output"]
+# The TimerOutput sections of mpmcd, in the order of a step: each is named
+# like the function of Simulator that runs it (doc/design.md, "One step").
+TIMER_SECTIONS = ["transfer_to_grid", "detect_contacts", "apply_impacts",
+                  "assemble_and_factorise", "solve_linear",
+                  "assemble_compliance", "solve_contacts",
+                  "transfer_to_points", "record_output"]
 
 
 def timer_key(section):
-    """CSV column name of a timer section: '3 linear solve' -> t_linear_solve."""
-    return "t_" + re.sub(r"[^a-z0-9]+", "_", section.split(" ", 1)[1].lower())
+    """CSV column name of a timer section: 'solve_linear' -> t_solve_linear."""
+    return "t_" + re.sub(r"[^a-z0-9]+", "_", section.lower())
 
 
 # --------------------------------------------------------------------------

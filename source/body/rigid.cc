@@ -1,5 +1,7 @@
 #include <mpmcd/base/exact_sum.h>
-#include <mpmcd/simulator.h>
+#include <mpmcd/body/body_system.h>
+#include <mpmcd/contact/contact_set.h>
+#include <mpmcd/time_integration/newmark.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -28,7 +30,7 @@ namespace mpmcd
 
   template <int dim>
   bool
-  Simulator<dim>::is_rigid(const unsigned int b) const
+  BodySystem<dim>::is_rigid(const unsigned int b) const
   {
     return parameters.bodies[b].rigid;
   }
@@ -37,11 +39,12 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::initialize_rigid_bodies()
+  BodySystem<dim>::initialize_rigid_bodies()
   {
     using P               = PointProperty<dim>;
     const unsigned int nb = parameters.bodies.size();
-    rigid_states.assign(nb, RigidBodyState<dim>());
+    for (auto &body : bodies)
+      body.rigid_state = RigidBodyState<dim>();
     bool any = false;
     for (unsigned int b = 0; b < nb; ++b)
       any = any || is_rigid(b);
@@ -71,7 +74,7 @@ namespace mpmcd
     for (unsigned int b = 0; b < nb; ++b)
       if (is_rigid(b))
         {
-          RigidBodyState<dim> &state = rigid_states[b];
+          RigidBodyState<dim> &state = bodies[b].rigid_state;
           state.mass                 = sums[4 * b];
           AssertThrow(state.mass > 0, ExcInternalError());
           state.center[0] = sums[4 * b + 1] / state.mass;
@@ -92,14 +95,14 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::set_rigid_nodal_fields()
+  BodySystem<dim>::set_rigid_nodal_fields()
   {
-    for (unsigned int b = 0; b < fields.size(); ++b)
+    for (unsigned int b = 0; b < bodies.size(); ++b)
       {
         if (!is_rigid(b))
           continue;
-        BodyField<dim>      &field = fields[b];
-        RigidBodyState<dim> &state = rigid_states[b];
+        BodyField<dim>      &field = bodies[b].field;
+        RigidBodyState<dim> &state = bodies[b].rigid_state;
 
         // sum_k m_k B_k^T B_k with B_k = [e_x, e_y, e_z x r_k].
         FullMatrix<double> gram(3, 3);
@@ -135,15 +138,15 @@ namespace mpmcd
 
   template <int dim>
   Vector<double>
-  Simulator<dim>::rigid_resultant(const unsigned int    b,
-                                  const Vector<double> &f) const
+  BodySystem<dim>::rigid_resultant(const unsigned int    b,
+                                   const Vector<double> &f) const
   {
-    const BodyField<dim> &field = fields[b];
+    const BodyField<dim> &field = bodies[b].field;
     Vector<double>        R(3);
     for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
       {
         const Tensor<1, dim> r = grid.node_location(field.dofs.global_node(k)) -
-                                 rigid_states[b].center;
+                                 bodies[b].rigid_state.center;
         R[0] += f[k * dim];
         R[1] += f[k * dim + 1];
         R[2] += r[0] * f[k * dim + 1] - r[1] * f[k * dim];
@@ -155,17 +158,17 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::rigid_to_nodes(const unsigned int    b,
-                                 const Vector<double> &q,
-                                 Vector<double>       &nodal) const
+  BodySystem<dim>::rigid_to_nodes(const unsigned int    b,
+                                  const Vector<double> &q,
+                                  Vector<double>       &nodal) const
   {
-    const BodyField<dim> &field = fields[b];
+    const BodyField<dim> &field = bodies[b].field;
     nodal.reinit(field.dofs.n_dofs());
     for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
       {
         const Tensor<1, dim> t =
           rotation_mode<dim>(grid.node_location(field.dofs.global_node(k)) -
-                             rigid_states[b].center);
+                             bodies[b].rigid_state.center);
         nodal[k * dim]     = q[0] + q[2] * t[0];
         nodal[k * dim + 1] = q[1] + q[2] * t[1];
       }
@@ -175,21 +178,21 @@ namespace mpmcd
 
   template <int dim>
   Vector<double>
-  Simulator<dim>::rigid_from_nodes(const unsigned int    b,
-                                   const Vector<double> &u) const
+  BodySystem<dim>::rigid_from_nodes(const unsigned int    b,
+                                    const Vector<double> &u) const
   {
-    const BodyField<dim> &field = fields[b];
+    const BodyField<dim> &field = bodies[b].field;
     Vector<double>        rhs(3), q(3);
     for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
       {
         const double         m = field.mass[k * dim];
         const Tensor<1, dim> r = grid.node_location(field.dofs.global_node(k)) -
-                                 rigid_states[b].center;
+                                 bodies[b].rigid_state.center;
         rhs[0] += m * u[k * dim];
         rhs[1] += m * u[k * dim + 1];
         rhs[2] += m * (r[0] * u[k * dim + 1] - r[1] * u[k * dim]);
       }
-    rigid_states[b].nodal_gram_inverse.vmult(q, rhs);
+    bodies[b].rigid_state.nodal_gram_inverse.vmult(q, rhs);
     return q;
   }
 
@@ -197,10 +200,12 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::assemble_rigid_residual(const unsigned int b)
+  BodySystem<dim>::assemble_rigid_residual(const unsigned int b)
   {
-    BodyField<dim>            &field = fields[b];
-    const RigidBodyState<dim> &state = rigid_states[b];
+    const double               dt    = clock.step_size();
+    const double               time  = clock.time();
+    BodyField<dim>            &field = bodies[b].field;
+    const RigidBodyState<dim> &state = bodies[b].rigid_state;
     const Vector<double>       q     = rigid_from_nodes(b, field.displacement);
     const Tensor<1, dim>       g     = parameters.gravity_at(time + dt);
 
@@ -208,14 +213,17 @@ namespace mpmcd
     Vector<double> R(3);
     for (unsigned int d = 0; d < dim; ++d)
       {
-        const double a = 4 / (dt * dt) * q[d] - 4 / dt * state.velocity[d] -
-                         state.acceleration[d];
-        R[d] = state.mass * (g[d] - a);
+        const double a = Newmark::end_acceleration(dt,
+                                                   q[d],
+                                                   state.velocity[d],
+                                                   state.acceleration[d]);
+        R[d]           = state.mass * (g[d] - a);
       }
-    const double alpha = 4 / (dt * dt) * q[2] -
-                         4 / dt * state.angular_velocity -
-                         state.angular_acceleration;
-    R[2] = -state.inertia * alpha;
+    const double alpha = Newmark::end_acceleration(dt,
+                                                   q[2],
+                                                   state.angular_velocity,
+                                                   state.angular_acceleration);
+    R[2]               = -state.inertia * alpha;
 
     // Spread as r_k = m_k B_k G^-1 R, so that B^T r = R.
     Vector<double> y(3);
@@ -229,12 +237,13 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::add_rigid_impact_compliance(ContactCompliance &W) const
+  BodySystem<dim>::add_rigid_impact_compliance(const ContactSet<dim> &contacts,
+                                               ContactCompliance     &W) const
   {
     // Per rigid body, its contacts with their sign (+1 on side a) and arm.
     std::vector<std::vector<std::tuple<unsigned int, double, Tensor<1, dim>>>>
-      on_body(fields.size());
-    for (unsigned int c = 0; c < contacts.size(); ++c)
+      on_body(bodies.size());
+    for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
       for (unsigned int side = 0; side < 2; ++side)
         {
           const unsigned int b =
@@ -245,17 +254,19 @@ namespace mpmcd
             side == 0 ? contacts[c].nodes_a : contacts[c].nodes_b;
           Tensor<1, dim> arm;
           for (const auto &[k, w] : nodes)
-            arm += w * (grid.node_location(fields[b].dofs.global_node(k)) -
-                        rigid_states[b].center);
+            arm +=
+              w * (grid.node_location(bodies[b].field.dofs.global_node(k)) -
+                   bodies[b].rigid_state.center);
           on_body[b].emplace_back(c, side == 0 ? 1. : -1., arm);
         }
 
     const auto cross = [](const Tensor<1, dim> &r, const Tensor<1, dim> &d) {
       return r[0] * d[1] - r[1] * d[0];
     };
-    for (unsigned int b = 0; b < fields.size(); ++b)
+    for (unsigned int b = 0; b < bodies.size(); ++b)
       {
-        const double m = rigid_states[b].mass, I = rigid_states[b].inertia;
+        const double m = bodies[b].rigid_state.mass,
+                     I = bodies[b].rigid_state.inertia;
         for (const auto &[c, s, r] : on_body[b])
           for (const auto &[c2, s2, r2] : on_body[b])
             for (unsigned int i = 0; i < 2; ++i)
@@ -278,16 +289,17 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::apply_rigid_impulses(const Vector<double> &impulses)
+  BodySystem<dim>::apply_rigid_impulses(const ContactSet<dim> &contacts,
+                                        const Vector<double>  &impulses)
   {
-    for (unsigned int b = 0; b < fields.size(); ++b)
+    for (unsigned int b = 0; b < bodies.size(); ++b)
       {
         if (!is_rigid(b))
           continue;
-        BodyField<dim>      &field = fields[b];
-        RigidBodyState<dim> &state = rigid_states[b];
+        BodyField<dim>      &field = bodies[b].field;
+        RigidBodyState<dim> &state = bodies[b].rigid_state;
         Vector<double>       nodal;
-        contact_nodal_forces(b, impulses, nodal);
+        contacts.nodal_forces(b, field.dofs.n_dofs(), impulses, nodal);
         Vector<double> dq = rigid_resultant(b, nodal);
         dq[0] /= state.mass;
         dq[1] /= state.mass;
@@ -304,10 +316,11 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::rigid_grid_to_particles()
+  BodySystem<dim>::rigid_grid_to_particles()
   {
+    const double dt       = clock.step_size();
     using P               = PointProperty<dim>;
-    const unsigned int nb = fields.size();
+    const unsigned int nb = bodies.size();
 
     // Each rigid body's step: translation U, rotation theta, new rates.
     std::vector<Tensor<1, dim>> U(nb);
@@ -316,32 +329,37 @@ namespace mpmcd
       {
         if (!is_rigid(b))
           continue;
-        RigidBodyState<dim> &state = rigid_states[b];
-        const Vector<double> q = rigid_from_nodes(b, fields[b].displacement);
+        RigidBodyState<dim> &state = bodies[b].rigid_state;
+        const Vector<double> q =
+          rigid_from_nodes(b, bodies[b].field.displacement);
         for (unsigned int d = 0; d < dim; ++d)
           {
             U[b][d]        = q[d];
-            const double a = 4 / (dt * dt) * q[d] - 4 / dt * state.velocity[d] -
-                             state.acceleration[d];
-            state.velocity[d]     = 2 / dt * q[d] - state.velocity[d];
+            const double a = Newmark::end_acceleration(dt,
+                                                       q[d],
+                                                       state.velocity[d],
+                                                       state.acceleration[d]);
+            state.velocity[d] =
+              Newmark::end_velocity(dt, q[d], state.velocity[d]);
             state.acceleration[d] = a;
           }
         theta[b]           = q[2];
-        const double alpha = 4 / (dt * dt) * q[2] -
-                             4 / dt * state.angular_velocity -
-                             state.angular_acceleration;
-        state.angular_velocity     = 2 / dt * q[2] - state.angular_velocity;
+        const double alpha = Newmark::end_acceleration(
+          dt, q[2], state.angular_velocity, state.angular_acceleration);
+        state.angular_velocity =
+          Newmark::end_velocity(dt, q[2], state.angular_velocity);
         state.angular_acceleration = alpha;
       }
 
     // The rigid map x -> X + U + R(theta) (x - X), exact in the rotation.
     const auto move = [&](const unsigned int b, const Point<dim> &x) {
       const double         c = std::cos(theta[b]), s = std::sin(theta[b]);
-      const Tensor<1, dim> r = x - rigid_states[b].center;
+      const Tensor<1, dim> r = x - bodies[b].rigid_state.center;
       Tensor<1, dim>       turned;
       turned[0] = c * r[0] - s * r[1];
       turned[1] = s * r[0] + c * r[1];
-      return std::make_pair(rigid_states[b].center + U[b] + turned, turned);
+      return std::make_pair(bodies[b].rigid_state.center + U[b] + turned,
+                            turned);
     };
 
     for (auto &particle : particle_handler)
@@ -350,7 +368,7 @@ namespace mpmcd
         const unsigned int b     = static_cast<unsigned int>(props[P::body_id]);
         if (!is_rigid(b))
           continue;
-        const RigidBodyState<dim> &state = rigid_states[b];
+        const RigidBodyState<dim> &state = bodies[b].rigid_state;
         const auto [x, r]                = move(b, particle.get_location());
         const Tensor<1, dim> t           = rotation_mode<dim>(r);
         const double         omega       = state.angular_velocity;
@@ -381,13 +399,13 @@ namespace mpmcd
     for (unsigned int b = 0; b < nb; ++b)
       if (is_rigid(b))
         {
-          for (auto &marker : outlines[b].markers())
+          for (auto &marker : bodies[b].outline.markers())
             marker = move(b, marker).first;
-          rigid_states[b].center += U[b];
+          bodies[b].rigid_state.center += U[b];
         }
   }
 
 
 
-  template class Simulator<2>;
+  template class BodySystem<2>;
 } // namespace mpmcd

@@ -1,18 +1,19 @@
 #include <mpmcd/base/exact_sum.h>
-#include <mpmcd/simulator.h>
+#include <mpmcd/base/exceptions.h>
+#include <mpmcd/body/body_system.h>
+#include <mpmcd/time_integration/newmark.h>
 
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 
 namespace mpmcd
 {
   template <int dim>
   double
-  Simulator<dim>::point_half_width(const unsigned int b) const
+  BodySystem<dim>::point_half_width(const unsigned int b) const
   {
     return parameters.shape_functions == "gimp" ?
              grid.cell_size() /
@@ -24,10 +25,22 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::setup_body_dofs()
+  BodySystem<dim>::transfer_to_grid()
   {
-    const unsigned int n = parameters.bodies.size();
-    fields.resize(n);
+    setup_body_dofs();
+    compute_point_cache();
+    particles_to_grid();
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::setup_body_dofs()
+  {
+    const double       dt = clock.step_size();
+    const unsigned int n  = parameters.bodies.size();
+    AssertDimension(bodies.size(), n);
 
     // The nodes this rank's points reach, per body; the points' shape
     // functions go into the cache at once (compute_point_cache() numbers
@@ -83,10 +96,9 @@ namespace mpmcd
     std::vector<bool> kept(n, false);
     for (unsigned int b = 0; b < n; ++b)
       {
-        BodyField<dim> &field = fields[b];
+        BodyField<dim> &field = bodies[b].field;
         const bool could_keep = may_keep && !is_rigid(b) && field.factorised &&
-                                field.factorised_dt == dt &&
-                                b < owner_rank.size();
+                                field.factorised_dt == dt;
         std::vector<NodeIndex> old_nodes;
         if (could_keep)
           old_nodes = field.dofs.global_nodes();
@@ -117,12 +129,14 @@ namespace mpmcd
     // factorises its tangent; a rigid body's compliance share goes round.
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
-    const std::vector<unsigned int> old_owner = owner_rank;
-    owner_rank.assign(n, 0);
-    body_split.assign(n, false);
-    body_here.resize(n);
+    std::vector<unsigned int> old_owner(n);
     for (unsigned int b = 0; b < n; ++b)
-      body_here[b] = n_local_points[b] > 0;
+      {
+        old_owner[b]    = bodies[b].owner;
+        bodies[b].owner = 0;
+        bodies[b].split = false;
+        bodies[b].here  = n_local_points[b] > 0;
+      }
     if (n_ranks > 1)
       {
         const auto counts =
@@ -133,15 +147,16 @@ namespace mpmcd
             for (unsigned int r = 0; r < n_ranks; ++r)
               {
                 n_holding += counts[r][b] > 0 ? 1 : 0;
-                if (counts[r][b] > counts[owner_rank[b]][b])
-                  owner_rank[b] = r;
+                if (counts[r][b] > counts[bodies[b].owner][b])
+                  bodies[b].owner = r;
               }
             if (is_rigid(b))
-              owner_rank[b] = b % n_ranks;
+              bodies[b].owner = b % n_ranks;
             if (kept[b])
-              owner_rank[b] = old_owner[b];
-            body_split[b] = n_holding > 1 ||
-                            (n_holding == 1 && counts[owner_rank[b]][b] == 0);
+              bodies[b].owner = old_owner[b];
+            bodies[b].split =
+              n_holding > 1 ||
+              (n_holding == 1 && counts[bodies[b].owner][b] == 0);
           }
       }
   }
@@ -150,16 +165,16 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::compute_point_cache()
+  BodySystem<dim>::compute_point_cache()
   {
     for (const auto &particle : particle_handler)
       {
         const unsigned int i = particle.get_local_index();
         PointCache<dim>   &c = cache[i];
         // point_support() gives the nodes in increasing order.
-        fields[c.body].dofs.compact_nodes(support_nodes[i].data(),
-                                          c.n_nodes,
-                                          c.nodes.data());
+        bodies[c.body].field.dofs.compact_nodes(support_nodes[i].data(),
+                                                c.n_nodes,
+                                                c.nodes.data());
         for (unsigned int v = 0; v < c.n_nodes; ++v)
           Assert(c.nodes[v] != numbers::invalid_unsigned_int,
                  ExcInternalError());
@@ -170,17 +185,19 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::particles_to_grid()
+  BodySystem<dim>::particles_to_grid()
   {
+    const double dt      = clock.step_size();
+    const double time    = clock.time();
     using P              = PointProperty<dim>;
-    const unsigned int n = fields.size();
+    const unsigned int n = bodies.size();
 
     // One buffer for all bodies: mass, momentum, m a and the mass gradient
     // sum_p m_p grad N_i(x_p) (entry k dim + d: component d at node k), each
     // per dof.
     std::vector<unsigned int> offset(n + 1, 0);
     for (unsigned int b = 0; b < n; ++b)
-      offset[b + 1] = offset[b] + 4 * fields[b].dofs.n_dofs();
+      offset[b + 1] = offset[b] + 4 * bodies[b].field.dofs.n_dofs();
 
     // With 'Reproducible sums', exact sums (ExactSum), so that the nodal
     // fields do not depend on how the points are split over the ranks.
@@ -215,7 +232,7 @@ namespace mpmcd
     std::vector<double> bounds(offset[n]);
     for (unsigned int b = 0; b < n; ++b)
       {
-        const unsigned int nd = fields[b].dofs.n_dofs();
+        const unsigned int nd = bodies[b].field.dofs.n_dofs();
         for (unsigned int q = 0; q < 4; ++q)
           std::fill(bounds.begin() + offset[b] + q * nd,
                     bounds.begin() + offset[b] + (q + 1) * nd,
@@ -232,7 +249,7 @@ namespace mpmcd
         const PointCache<dim> &c     = cache[particle.get_local_index()];
         const auto             props = particle.get_properties();
         const double           m     = props[P::mass];
-        const unsigned int     nd    = fields[c.body].dofs.n_dofs();
+        const unsigned int     nd    = bodies[c.body].field.dofs.n_dofs();
         const std::size_t      base  = offset[c.body];
         for (unsigned int v = 0; v < c.n_nodes; ++v)
           {
@@ -258,7 +275,7 @@ namespace mpmcd
     const bool           has_gravity = gravity.norm_square() > 0;
     for (unsigned int b = 0; b < n; ++b)
       {
-        BodyField<dim>    &field = fields[b];
+        BodyField<dim>    &field = bodies[b].field;
         const unsigned int nd    = field.dofs.n_dofs();
         const double      *base  = buffer.data() + offset[b];
         for (unsigned int i = 0; i < nd; ++i)
@@ -282,13 +299,13 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::interpolation_weights(
+  BodySystem<dim>::interpolation_weights(
     const unsigned int                            b,
     const Point<dim>                             &x,
     std::vector<std::pair<unsigned int, double>> &weights) const
   {
     weights.clear();
-    const BodyField<dim> &field = fields[b];
+    const BodyField<dim> &field = bodies[b].field;
     const auto            cell  = grid.cell_coordinates(x);
     std::array<double, BackgroundGrid<dim>::nodes_per_cell>         N;
     std::array<Tensor<1, dim>, BackgroundGrid<dim>::nodes_per_cell> grad;
@@ -316,26 +333,31 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::grid_to_particles()
+  BodySystem<dim>::transfer_to_points()
   {
-    using P = PointProperty<dim>;
+    const double       dt   = clock.step_size();
+    const double       time = clock.time();
+    const unsigned int step = clock.step();
+    using P                 = PointProperty<dim>;
 
     // End-of-step nodal accelerations and velocities.
-    std::vector<Vector<double>> new_acceleration(fields.size());
-    for (unsigned int b = 0; b < fields.size(); ++b)
+    std::vector<Vector<double>> new_acceleration(bodies.size());
+    for (unsigned int b = 0; b < bodies.size(); ++b)
       {
-        BodyField<dim> &field = fields[b];
+        BodyField<dim> &field = bodies[b].field;
         for (const double u : field.displacement)
           AssertThrow(std::isfinite(u),
-                      ExcMessage(failure_message(
-                        0,
-                        "the nodal displacement of body " + std::to_string(b) +
-                          " is not a finite number.")));
+                      clock.failure(0,
+                                    "the nodal displacement of body " +
+                                      std::to_string(b) +
+                                      " is not a finite number."));
         Vector<double> &a = new_acceleration[b];
         a.reinit(field.displacement.size());
         for (unsigned int i = 0; i < a.size(); ++i)
-          a[i] = 4 / (dt * dt) * field.displacement[i] -
-                 4 / dt * field.velocity[i] - field.acceleration[i];
+          a[i] = Newmark::end_acceleration(dt,
+                                           field.displacement[i],
+                                           field.velocity[i],
+                                           field.acceleration[i]);
       }
     rigid_grid_to_particles();
 
@@ -344,7 +366,7 @@ namespace mpmcd
         const PointCache<dim> &c = cache[particle.get_local_index()];
         if (is_rigid(c.body))
           continue;
-        const BodyField<dim> &field = fields[c.body];
+        const BodyField<dim> &field = bodies[c.body].field;
         const Vector<double> &an    = new_acceleration[c.body];
         auto                  props = particle.get_properties();
 
@@ -372,18 +394,19 @@ namespace mpmcd
         Tensor<2, dim> F = (unit_symmetric_tensor<dim>() + grad_u) *
                            state.old_deformation_gradient;
         const double J = determinant(F);
-        AssertThrow(J > 0 && std::isfinite(J),
-                    ExcMessage(failure_message(
-                      0,
-                      "a material point of body " + std::to_string(c.body) +
-                        " was inverted (det F = " + format_number(J) +
-                        "). Reduce 'Time/Time step' or refine "
-                        "'Grid/Cell size'.")));
+        AssertThrow(
+          J > 0 && std::isfinite(J),
+          clock.failure(0,
+                        "a material point of body " + std::to_string(c.body) +
+                          " was inverted (det F = " + format_number(J) +
+                          "). Reduce 'Time/Time step' or refine "
+                          "'Grid/Cell size'."));
 
         for (unsigned int d = 0; d < dim; ++d)
           {
             props[P::acceleration + d] = a[d];
-            props[P::velocity + d] += impulse[d] + dt / 2 * dv[d];
+            props[P::velocity + d] +=
+              impulse[d] + Newmark::velocity_change(dt, dv[d]);
             for (unsigned int e = 0; e < dim; ++e)
               props[P::deformation_gradient + d * dim + e] = F[d][e];
           }
@@ -406,25 +429,25 @@ namespace mpmcd
     // Move the outlines with the displacement of their bodies.
     const double h = grid.cell_size();
     move_anchored_outlines();
-    for (unsigned int b = 0; b < outlines.size(); ++b)
+    for (unsigned int b = 0; b < bodies.size(); ++b)
       {
-        if (is_rigid(b) || outlines[b].has_anchors())
+        if (is_rigid(b) || bodies[b].outline.has_anchors())
           continue;
         // The moves of the converged step (compute_marker_moves()).
-        auto &markers = outlines[b].markers();
-        AssertDimension(marker_moves[b].size(), markers.size());
+        auto &markers = bodies[b].outline.markers();
+        AssertDimension(bodies[b].marker_moves.size(), markers.size());
         for (unsigned int i = 0; i < markers.size(); ++i)
-          markers[i] += marker_moves[b][i];
-        outlines[b].refine(2 * parameters.outline_spacing * h);
+          markers[i] += bodies[b].marker_moves[i];
+        bodies[b].outline.refine(2 * parameters.outline_spacing * h);
       }
 
     // Keep the end-of-step nodal velocity for the output.
-    for (unsigned int b = 0; b < fields.size(); ++b)
+    for (unsigned int b = 0; b < bodies.size(); ++b)
       {
-        BodyField<dim> &field = fields[b];
+        BodyField<dim> &field = bodies[b].field;
         for (unsigned int i = 0; i < field.velocity.size(); ++i)
           field.velocity[i] =
-            2 / dt * field.displacement[i] - field.velocity[i];
+            Newmark::end_velocity(dt, field.displacement[i], field.velocity[i]);
         field.acceleration = new_acceleration[b];
       }
   }
@@ -433,17 +456,17 @@ namespace mpmcd
 
   template <int dim>
   void
-  Simulator<dim>::move_anchored_outlines()
+  BodySystem<dim>::move_anchored_outlines()
   {
     using P = PointProperty<dim>;
     // Slots of the anchor points in the order of their ids, the same on
     // every rank; slot[id] for the ids up to the largest anchor's.
     std::vector<types::particle_index> ids;
-    for (const auto &outline : outlines)
-      if (outline.has_anchors())
+    for (const auto &body : bodies)
+      if (body.outline.has_anchors())
         ids.insert(ids.end(),
-                   outline.anchors().begin(),
-                   outline.anchors().end());
+                   body.outline.anchors().begin(),
+                   body.outline.anchors().end());
     if (ids.empty())
       return;
     std::sort(ids.begin(), ids.end());
@@ -485,8 +508,9 @@ namespace mpmcd
       };
 
     const double h = grid.cell_size();
-    for (auto &outline : outlines)
+    for (auto &body : bodies)
       {
+        Outline<dim> &outline = body.outline;
         if (!outline.has_anchors())
           continue;
         Point<dim>     x;
@@ -509,5 +533,5 @@ namespace mpmcd
 
 
 
-  template class Simulator<2>;
+  template class BodySystem<2>;
 } // namespace mpmcd

@@ -1,0 +1,84 @@
+#ifndef mpmcd_contact_contact_detector_h
+#define mpmcd_contact_contact_detector_h
+
+#include <mpmcd/body/body_system.h>
+#include <mpmcd/contact/contact_set.h>
+#include <mpmcd/contact/outline.h>
+#include <mpmcd/contact/walls.h>
+#include <mpmcd/grid/background_grid.h>
+#include <mpmcd/scene/parameters.h>
+
+#include <vector>
+
+namespace mpmcd
+{
+  /**
+   * Contact detection: the candidate contact points of a step, where a
+   * body's support meets a wall or another body's, with their frames, gaps
+   * from the outlines and the interpolation of the bodies' nodal fields.
+   * It owns the bucket indices of the outlines (valid while the outlines do
+   * not move).
+   */
+  template <int dim>
+  class ContactDetector
+  {
+  public:
+    /**
+     * A detector for the scene @p parameters on the grid @p grid.
+     */
+    ContactDetector(const Parameters<dim>     &parameters,
+                    const BackgroundGrid<dim> &grid);
+
+    /**
+     * Replace the contact points of @p contacts by the candidates of the
+     * bodies @p bodies (after their transfer to the grid) against the walls
+     * @p walls and each other.
+     */
+    void
+    detect(const BodySystem<dim> &bodies,
+           const Walls<dim>      &walls,
+           ContactSet<dim>       &contacts);
+
+  private:
+    /**
+     * Contacts between body @p b and wall @p w where the wall's line
+     * crosses the grid lines ('Contact/Wall contacts = grid lines').
+     */
+    void
+    find_wall_contacts(const BodySystem<dim> &bodies,
+                       const Walls<dim>      &walls,
+                       const unsigned int     b,
+                       const unsigned int     w,
+                       ContactSet<dim>       &contacts);
+
+    /**
+     * Contacts between body @p b and wall @p w on the body's outline: one at
+     * the marker closest to the wall in every cell with markers within the
+     * activation distance.
+     */
+    void
+    find_wall_outline_contacts(const BodySystem<dim> &bodies,
+                               const Walls<dim>      &walls,
+                               const unsigned int     b,
+                               const unsigned int     w,
+                               ContactSet<dim>       &contacts);
+
+    /**
+     * Contacts between bodies: at every node where two or more bodies have
+     * mass, one candidate per pair, with the normal from the mass gradients
+     * and the gap between the outlines along it over the node's patch.
+     */
+    void
+    find_body_contacts(const BodySystem<dim> &bodies,
+                       ContactSet<dim>       &contacts);
+
+    /** The scene. */
+    const Parameters<dim> &parameters;
+    /** The background grid. */
+    const BackgroundGrid<dim> &grid;
+    /** A bucket index of each body's outline for the gap queries. */
+    std::vector<OutlineSearch<dim>> searches;
+  };
+} // namespace mpmcd
+
+#endif

@@ -1,0 +1,145 @@
+#include <mpmcd/body/body_system.h>
+#include <mpmcd/body/shape.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <map>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  BodySystem<dim>::seed()
+  {
+    using P        = PointProperty<dim>;
+    const double h = parameters.cell_size;
+
+    std::vector<Point<dim>>          positions;
+    std::vector<std::vector<double>> properties;
+
+    bodies.resize(parameters.bodies.size());
+    for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
+      {
+        const auto                       &body  = parameters.bodies[b];
+        const std::unique_ptr<Shape<dim>> shape = body.create_shape();
+
+        const auto seeds = seed_points(*shape,
+                                       grid.lower_corner(),
+                                       h,
+                                       body.points_per_direction);
+        // The centre of the seeds, for the initial rotation.
+        Point<dim> center;
+        double     volume = 0;
+        for (const auto &seed : seeds)
+          {
+            center += seed.volume * seed.location;
+            volume += seed.volume;
+          }
+        if (volume > 0)
+          center /= volume;
+        for (const auto &seed : seeds)
+          {
+            std::vector<double> prop(P::n_properties, 0.);
+            prop[P::mass]           = body.density * seed.volume;
+            prop[P::volume]         = seed.volume;
+            prop[P::initial_volume] = seed.volume;
+            prop[P::body_id]        = b;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                prop[P::velocity + d] = body.velocity[d];
+                if (dim == 2)
+                  prop[P::velocity + d] +=
+                    body.angular_velocity * (d == 0 ?
+                                               -(seed.location[1] - center[1]) :
+                                               seed.location[0] - center[0]);
+                // The initial acceleration of the stress-free state, so that
+                // the trapezoidal rule starts consistently.
+                prop[P::acceleration + d] = parameters.gravity_at(0)[d];
+                prop[P::deformation_gradient + d * dim + d] = 1;
+              }
+            positions.push_back(seed.location);
+            properties.push_back(prop);
+          }
+        bodies[b].outline.reinit(
+          shape->outline(parameters.outline_spacing * h));
+        if (parameters.outline_motion == "points" && !body.rigid &&
+            !seeds.empty())
+          {
+            // Every rank has every seed: the nearest one needs no
+            // communication. The ids are the indices in 'positions'.
+            const std::size_t first = positions.size() - seeds.size();
+            std::vector<types::particle_index> ids;
+            std::vector<Tensor<1, dim>>        offsets;
+            for (const auto &marker : bodies[b].outline.markers())
+              {
+                std::size_t best = first;
+                for (std::size_t i = first; i < positions.size(); ++i)
+                  if (positions[i].distance_square(marker) <
+                      positions[best].distance_square(marker))
+                    best = i;
+                ids.push_back(best);
+                offsets.push_back(marker - positions[best]);
+              }
+            bodies[b].outline.set_anchors(ids, offsets);
+          }
+      }
+
+    // Every rank seeds every body the same way and inserts the points that
+    // lie in its own cells.
+    std::vector<types::particle_index> ids(positions.size());
+    std::vector<double>                flat;
+    flat.reserve(positions.size() * P::n_properties);
+    for (unsigned int i = 0; i < positions.size(); ++i)
+      {
+        ids[i] = i;
+        flat.insert(flat.end(), properties[i].begin(), properties[i].end());
+      }
+    insert_points(positions, ids, flat);
+    n_initial_particles = particle_handler.n_global_particles();
+    AssertThrow(n_initial_particles > 0,
+                ExcMessage("The bodies have no material points: is 'Grid/"
+                           "Cell size' larger than the bodies?"));
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::insert_points(const std::vector<Point<dim>> &positions,
+                                 const std::vector<types::particle_index> &ids,
+                                 const std::vector<double> &properties)
+  {
+    const unsigned int n_properties = PointProperty<dim>::n_properties;
+    AssertDimension(ids.size(), positions.size());
+    AssertDimension(properties.size(), positions.size() * n_properties);
+    // The owner of a point is found arithmetically on the uniform grid.
+    std::map<std::uint64_t, typename Triangulation<dim>::active_cell_iterator>
+      owned_cells;
+    for (const auto &cell : grid.get_triangulation().active_cell_iterators())
+      if (cell->is_locally_owned())
+        owned_cells.emplace(
+          grid.cell_index(grid.cell_coordinates(cell->center())), cell);
+    for (unsigned int i = 0; i < positions.size(); ++i)
+      {
+        const auto it = owned_cells.find(
+          grid.cell_index(grid.cell_coordinates(positions[i])));
+        if (it == owned_cells.end())
+          continue;
+        const Point<dim> reference =
+          grid.get_mapping().transform_real_to_unit_cell(it->second,
+                                                         positions[i]);
+        particle_handler.insert_particle(
+          positions[i],
+          reference,
+          ids[i],
+          it->second,
+          ArrayView<const double>(properties.data() + i * n_properties,
+                                  n_properties));
+      }
+    particle_handler.update_cached_numbers();
+  }
+
+
+
+  template class BodySystem<2>;
+} // namespace mpmcd

@@ -1,0 +1,424 @@
+#include <mpmcd/body/body_system.h>
+#include <mpmcd/contact/contact_set.h>
+#include <mpmcd/time_integration/newmark.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  BodySystem<dim>::solve_linear(const unsigned int    b,
+                                const Vector<double> &f,
+                                Vector<double>       &x) const
+  {
+    const double          dt    = clock.step_size();
+    const BodyField<dim> &field = bodies[b].field;
+    Assert(field.factorised, ExcInternalError());
+    x.reinit(f.size());
+    if (f.size() == 0)
+      return;
+    if (is_rigid(b))
+      {
+        // K = 4/dt^2 M on the three rigid coordinates.
+        Vector<double> q = rigid_resultant(b, f);
+        q[0] *= Newmark::inverse_mass_tangent(dt, bodies[b].rigid_state.mass);
+        q[1] *= Newmark::inverse_mass_tangent(dt, bodies[b].rigid_state.mass);
+        q[2] *=
+          Newmark::inverse_mass_tangent(dt, bodies[b].rigid_state.inertia);
+        rigid_to_nodes(b, q, x);
+        return;
+      }
+    if (bodies[b].owner != Utilities::MPI::this_mpi_process(mpi_communicator))
+      return;
+
+    if (field.band)
+      field.band->vmult(x, f);
+    else if (field.direct)
+      field.direct->vmult(x, f);
+    else
+      {
+        ReductionControl control(
+          10000, 1e-300, parameters.linear_tolerance, false, false);
+        SolverCG<Vector<double>> cg(control);
+        cg.solve(*field.matrix, x, f, *field.amg);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::reduce_over_owners(std::vector<Vector<double>> &x) const
+  {
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) == 1)
+      return;
+    std::vector<double> values;
+    for (unsigned int b = 0; b < x.size(); ++b)
+      if (!is_rigid(b))
+        values.insert(values.end(), x[b].begin(), x[b].end());
+    if (values.empty())
+      return;
+    Utilities::MPI::sum(ArrayView<const double>(values.data(), values.size()),
+                        mpi_communicator,
+                        ArrayView<double>(values.data(), values.size()));
+    std::size_t k = 0;
+    for (unsigned int b = 0; b < x.size(); ++b)
+      if (!is_rigid(b))
+        for (auto &v : x[b])
+          v = values[k++];
+  }
+
+
+
+  template <int dim>
+  std::vector<Vector<double>>
+  BodySystem<dim>::velocity_response(const std::vector<Vector<double>> &f) const
+  {
+    const double                dt = clock.step_size();
+    std::vector<Vector<double>> v(f.size());
+    for (unsigned int b = 0; b < f.size(); ++b)
+      solve_linear(b, f[b], v[b]);
+    reduce_over_owners(v);
+    for (auto &vb : v)
+      vb *= Newmark::velocity_factor(dt);
+    return v;
+  }
+
+
+
+  template <int dim>
+  double
+  BodySystem<dim>::smallest_step_jacobian() const
+  {
+    double J = std::numeric_limits<double>::max();
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const BodyField<dim> &field = bodies[c.body].field;
+        Tensor<2, dim>        F     = unit_symmetric_tensor<dim>();
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double u = field.displacement[c.nodes[v] * dim + d];
+              for (unsigned int e = 0; e < dim; ++e)
+                F[d][e] += u * c.gradients[v][e];
+            }
+        const double det = determinant(F);
+        J                = std::isfinite(det) ? std::min(J, det) : -1;
+      }
+    return Utilities::MPI::min(J, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  double
+  BodySystem<dim>::largest_point_displacement() const
+  {
+    double largest = 0;
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const BodyField<dim> &field = bodies[c.body].field;
+        Tensor<1, dim>        u;
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          for (unsigned int d = 0; d < dim; ++d)
+            u[d] += c.values[v] * field.displacement[c.nodes[v] * dim + d];
+        const double norm = u.norm();
+        largest           = std::isfinite(norm) ? std::max(largest, norm) :
+                                                  std::numeric_limits<double>::infinity();
+      }
+    return Utilities::MPI::max(largest, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  std::pair<unsigned int, double>
+  BodySystem<dim>::compute_marker_moves()
+  {
+    // The outlines are moved on every rank alike: no exchange.
+    std::pair<unsigned int, double>              largest(0, 0.);
+    std::vector<std::pair<unsigned int, double>> weights;
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      {
+        bodies[b].marker_moves.clear();
+        if (is_rigid(b) || bodies[b].outline.has_anchors())
+          continue;
+        const Vector<double> &u = bodies[b].field.displacement;
+        for (const auto &marker : bodies[b].outline.markers())
+          {
+            interpolation_weights(b, marker, weights);
+            Tensor<1, dim> v;
+            for (const auto &[k, w] : weights)
+              for (unsigned int d = 0; d < dim; ++d)
+                v[d] += w * u[k * dim + d];
+            bodies[b].marker_moves.push_back(v);
+            const double norm = v.norm();
+            if (!(norm <= largest.second))
+              largest = {b,
+                         std::isfinite(norm) ?
+                           norm :
+                           std::numeric_limits<double>::infinity()};
+          }
+      }
+    return largest;
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::compliance_block(const unsigned int                 b,
+                                    const std::vector<Vector<double>> &h,
+                                    double *values) const
+  {
+    // With a Cholesky factor K = L L^T, G = (L^{-1} H)^T (L^{-1} H): one
+    // forward solve per direction. Otherwise h_i . K^{-1} h_j.
+    const unsigned int          m    = h.size();
+    const unsigned int          nd   = bodies[b].field.dofs.n_dofs();
+    const BandCholesky         *band = bodies[b].field.band.get();
+    std::vector<Vector<double>> x(m);
+    std::vector<unsigned int>   first(m, 0);
+    for (unsigned int j = 0; j < m; ++j)
+      if (band != nullptr)
+        first[j] = band->forward_solve(x[j], h[j]);
+      else
+        solve_linear(b, h[j], x[j]);
+    for (unsigned int j = 0; j < m; ++j)
+      for (unsigned int i = 0; i < m; ++i)
+        {
+          double value = 0;
+          if (band != nullptr)
+            {
+              if (i < j)
+                value = values[j * m + i];
+              else
+                for (unsigned int k = std::max(first[i], first[j]); k < nd; ++k)
+                  value += x[i][k] * x[j][k];
+            }
+          else
+            value = h[i] * x[j];
+          values[i * m + j] = value;
+        }
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::compliance_columns(
+    const unsigned int                                               b,
+    const std::vector<std::vector<std::pair<unsigned int, double>>> &rows,
+    const std::vector<std::vector<std::pair<unsigned int, double>>> &columns,
+    double *values) const
+  {
+    const unsigned int m = rows.size(), m_new = columns.size();
+    unsigned int       lowest = bodies[b].field.dofs.n_dofs();
+    for (unsigned int i = 0; i < m; ++i)
+      for (const auto &[dof, value] : rows[i])
+        lowest = std::min(lowest, dof);
+    // Only the entries of x_j at the rows' dofs are needed: the back
+    // substitution of a band factor stops at the lowest of them.
+    const BandCholesky *band = bodies[b].field.band.get();
+    Vector<double>      f(bodies[b].field.dofs.n_dofs()), x;
+    for (unsigned int j = 0; j < m_new; ++j)
+      {
+        f = 0;
+        for (const auto &[dof, value] : columns[j])
+          f[dof] += value;
+        if (band != nullptr)
+          {
+            band->forward_solve(x, f);
+            band->backward_solve(x, lowest);
+          }
+        else
+          solve_linear(b, f, x);
+        for (unsigned int i = 0; i < m; ++i)
+          {
+            double value = 0;
+            for (const auto &[dof, w] : rows[i])
+              value += w * x[dof];
+            values[i * m_new + j] = value;
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::add_impact_compliance(const ContactSet<dim> &contacts,
+                                         ContactCompliance     &W) const
+  {
+    // The instantaneous compliance W = H M^-1 H^T of the lumped masses: the
+    // contacts couple where they share a node of a body.
+    const unsigned int n = contacts.n_contacts();
+    std::map<std::pair<unsigned int, unsigned int>,
+             std::vector<std::pair<unsigned int, double>>>
+      at_node;
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        if (!is_rigid(contacts[c].body_a))
+          for (const auto &[k, w] : contacts[c].nodes_a)
+            at_node[{contacts[c].body_a, k}].emplace_back(c, w);
+        if (contacts[c].body_b != numbers::invalid_unsigned_int &&
+            !is_rigid(contacts[c].body_b))
+          for (const auto &[k, w] : contacts[c].nodes_b)
+            at_node[{contacts[c].body_b, k}].emplace_back(c, -w);
+      }
+    for (const auto &[node, list] : at_node)
+      {
+        const double m = bodies[node.first].field.mass[node.second * dim];
+        if (m <= 0)
+          continue;
+        for (const auto &[c, w] : list)
+          for (const auto &[c2, w2] : list)
+            for (unsigned int r = 0; r < 2; ++r)
+              for (unsigned int r2 = 0; r2 < 2; ++r2)
+                {
+                  if ((r == 1 && contacts[c].friction == 0) ||
+                      (r2 == 1 && contacts[c2].friction == 0))
+                    continue;
+                  W(2 * c + r, 2 * c2 + r2) +=
+                    w * w2 *
+                    (contacts[c].direction(r) * contacts[c2].direction(r2)) / m;
+                }
+      }
+    add_rigid_impact_compliance(contacts, W);
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::apply_impulses(const ContactSet<dim> &contacts,
+                                  const Vector<double>  &impulses)
+  {
+    // The impulses change the nodal velocities at the start of the step.
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      {
+        if (is_rigid(b))
+          continue;
+        BodyField<dim> &field = bodies[b].field;
+        Vector<double>  nodal;
+        contacts.nodal_forces(b, field.dofs.n_dofs(), impulses, nodal);
+        for (unsigned int i = 0; i < nodal.size(); ++i)
+          if (field.mass[i] > 0)
+            field.impulse_velocity[i] = nodal[i] / field.mass[i];
+        field.velocity += field.impulse_velocity;
+      }
+    apply_rigid_impulses(contacts, impulses);
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::solve_free(std::vector<Vector<double>> &free_increment) const
+  {
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      solve_linear(b, bodies[b].field.residual, free_increment[b]);
+    reduce_over_owners(free_increment);
+  }
+
+
+
+  template <int dim>
+  std::vector<Vector<double>>
+  BodySystem<dim>::end_velocities(
+    const std::vector<Vector<double>> &increment) const
+  {
+    const double                dt = clock.step_size();
+    std::vector<Vector<double>> v(bodies.size());
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      {
+        const BodyField<dim> &field = bodies[b].field;
+        v[b].reinit(field.displacement.size());
+        for (unsigned int i = 0; i < v[b].size(); ++i)
+          v[b][i] =
+            Newmark::end_velocity(dt,
+                                  field.displacement[i] + increment[b][i],
+                                  field.velocity[i]);
+      }
+    return v;
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::set_contact_forces(const ContactSet<dim> &contacts,
+                                      const bool             none)
+  {
+    for (auto &body : bodies)
+      body.field.contact_force = 0;
+    if (!none)
+      for (unsigned int b = 0; b < bodies.size(); ++b)
+        contacts.nodal_forces(b,
+                              bodies[b].field.dofs.n_dofs(),
+                              contacts.forces(),
+                              bodies[b].field.contact_force);
+  }
+
+
+
+  template <int dim>
+  typename BodySystem<dim>::IncrementNorms
+  BodySystem<dim>::correct(const std::vector<Vector<double>> &free_increment,
+                           const bool                         without_contacts,
+                           std::vector<Vector<double>>       &increment)
+  {
+    const unsigned int          nb = bodies.size();
+    std::vector<Vector<double>> correction(nb);
+    for (unsigned int b = 0; b < nb; ++b)
+      if (!without_contacts && bodies[b].field.contact_force.l2_norm() > 0)
+        solve_linear(b, bodies[b].field.contact_force, correction[b]);
+      else
+        correction[b].reinit(bodies[b].field.contact_force.size());
+    if (!without_contacts)
+      reduce_over_owners(correction);
+    IncrementNorms norms;
+    for (unsigned int b = 0; b < nb; ++b)
+      {
+        BodyField<dim> &field = bodies[b].field;
+        increment[b]          = free_increment[b];
+        if (!without_contacts)
+          increment[b] += correction[b];
+        field.displacement += increment[b];
+        norms.increment_square += increment[b].norm_sqr();
+        norms.displacement_square += field.displacement.norm_sqr();
+        for (unsigned int i = 0; i < increment[b].size(); ++i)
+          norms.energy +=
+            increment[b][i] * (field.residual[i] + field.contact_force[i]);
+      }
+    return norms;
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::add_to_displacements(
+    const double                       factor,
+    const std::vector<Vector<double>> &increment)
+  {
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      bodies[b].field.displacement.add(factor, increment[b]);
+  }
+
+
+  template class BodySystem<2>;
+} // namespace mpmcd

@@ -1,0 +1,278 @@
+#include <mpmcd/contact/contact_set.h>
+#include <mpmcd/contact/walls.h>
+
+#include <algorithm>
+
+namespace mpmcd
+{
+  template <int dim>
+  void
+  ContactPoint<dim>::set(const unsigned int    a,
+                         const unsigned int    b,
+                         const unsigned int    w,
+                         const Point<dim>     &x,
+                         const Tensor<1, dim> &n,
+                         const double          g,
+                         const double          mu,
+                         const Key            &k)
+  {
+    body_a     = a;
+    body_b     = b;
+    wall       = w;
+    location   = x;
+    normal     = n;
+    tangent[0] = -n[1];
+    tangent[1] = n[0];
+    gap        = g;
+    friction   = mu;
+    key        = k;
+  }
+
+
+
+  template <int dim>
+  const Tensor<1, dim> &
+  ContactPoint<dim>::direction(const unsigned int r) const
+  {
+    return r == 0 ? normal : tangent;
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::clear()
+  {
+    contacts.clear();
+    n_sweeps = 0;
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::add(const ContactPoint<dim> &contact)
+  {
+    contacts.push_back(contact);
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ContactSet<dim>::n_contacts() const
+  {
+    return contacts.size();
+  }
+
+
+
+  template <int dim>
+  const ContactPoint<dim> &
+  ContactSet<dim>::operator[](const unsigned int c) const
+  {
+    AssertIndexRange(c, contacts.size());
+    return contacts[c];
+  }
+
+
+
+  template <int dim>
+  const std::vector<ContactPoint<dim>> &
+  ContactSet<dim>::points() const
+  {
+    return contacts;
+  }
+
+
+
+  template <int dim>
+  Vector<double>
+  ContactSet<dim>::relative_velocities(const std::vector<Vector<double>> &v,
+                                       const Walls<dim> &walls) const
+  {
+    Vector<double> result(2 * contacts.size());
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      {
+        const ContactPoint<dim> &contact = contacts[c];
+        Tensor<1, dim>           rel;
+        for (const auto &[k, w] : contact.nodes_a)
+          for (unsigned int d = 0; d < dim; ++d)
+            rel[d] += w * v[contact.body_a][k * dim + d];
+        if (contact.body_b != numbers::invalid_unsigned_int)
+          {
+            for (const auto &[k, w] : contact.nodes_b)
+              for (unsigned int d = 0; d < dim; ++d)
+                rel[d] -= w * v[contact.body_b][k * dim + d];
+          }
+        else
+          rel -= walls.state(contact.wall).velocity;
+        result[2 * c]     = rel * contact.normal;
+        result[2 * c + 1] = rel * contact.tangent;
+      }
+    return result;
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::nodal_forces(const unsigned int    b,
+                                const unsigned int    n_dofs,
+                                const Vector<double> &forces,
+                                Vector<double>       &nodal) const
+  {
+    nodal.reinit(n_dofs);
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      {
+        const ContactPoint<dim> &contact = contacts[c];
+        if (contact.body_a != b && contact.body_b != b)
+          continue;
+        const Tensor<1, dim> f =
+          forces[2 * c] * contact.normal + forces[2 * c + 1] * contact.tangent;
+        const bool  on_a  = contact.body_a == b;
+        const auto &nodes = on_a ? contact.nodes_a : contact.nodes_b;
+        for (const auto &[k, w] : nodes)
+          for (unsigned int d = 0; d < dim; ++d)
+            nodal[k * dim + d] += (on_a ? w : -w) * f[d];
+      }
+  }
+
+
+
+  template <int dim>
+  typename ContactSet<dim>::SparseNodal
+  ContactSet<dim>::unit_force(const unsigned int b,
+                              const unsigned int c,
+                              const unsigned int r) const
+  {
+    const ContactPoint<dim> &contact = contacts[c];
+    const bool               on_a    = contact.body_a == b;
+    const Tensor<1, dim>    &d       = contact.direction(r);
+    SparseNodal              entries;
+    for (const auto &[k, w] : on_a ? contact.nodes_a : contact.nodes_b)
+      for (unsigned int e = 0; e < dim; ++e)
+        entries.emplace_back(k * dim + e, (on_a ? w : -w) * d[e]);
+    return entries;
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::set_bounds(const Vector<double>  &v_start,
+                              const Parameters<dim> &parameters,
+                              const double           dt)
+  {
+    const unsigned int n = contacts.size();
+    contact_problem.lower_bound.resize(n);
+    contact_problem.friction.resize(n);
+    for (unsigned int c = 0; c < n; ++c)
+      {
+        // An overlap (g < 0) is pushed apart by at most V dt in the step
+        // with 'Overlap recovery speed' V > 0.
+        const double V = parameters.overlap_recovery_speed;
+        const double g =
+          V > 0 ? std::max(contacts[c].gap, -V * dt) : contacts[c].gap;
+        double bound;
+        if (parameters.gap_rule == "clipped")
+          bound = -std::max(g, 0.) / dt;
+        else if (parameters.gap_rule == "full")
+          bound = -g / dt;
+        else
+          bound = -2 * g / dt - v_start[2 * c];
+        contact_problem.lower_bound[c] = bound;
+        contact_problem.friction[c]    = contacts[c].friction;
+      }
+  }
+
+
+
+  template <int dim>
+  const ContactProblem &
+  ContactSet<dim>::problem() const
+  {
+    return contact_problem;
+  }
+
+
+
+  template <int dim>
+  ContactProblem &
+  ContactSet<dim>::problem()
+  {
+    return contact_problem;
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::warm_start()
+  {
+    contact_forces.reinit(2 * contacts.size());
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      {
+        const auto it = previous_forces.find(contacts[c].key);
+        if (it != previous_forces.end())
+          {
+            contact_forces[2 * c]     = it->second.first;
+            contact_forces[2 * c + 1] = it->second.second;
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::keep_for_warm_start()
+  {
+    previous_forces.clear();
+    for (unsigned int c = 0; c < contacts.size(); ++c)
+      if (contact_forces[2 * c] > 0)
+        previous_forces[contacts[c].key] = {contact_forces[2 * c],
+                                            contact_forces[2 * c + 1]};
+  }
+
+
+
+  template <int dim>
+  const Vector<double> &
+  ContactSet<dim>::forces() const
+  {
+    return contact_forces;
+  }
+
+
+
+  template <int dim>
+  Vector<double> &
+  ContactSet<dim>::forces()
+  {
+    return contact_forces;
+  }
+
+
+
+  template <int dim>
+  const Vector<double> &
+  ContactSet<dim>::impulses() const
+  {
+    return contact_impulses;
+  }
+
+
+
+  template <int dim>
+  Vector<double> &
+  ContactSet<dim>::impulses()
+  {
+    return contact_impulses;
+  }
+
+
+
+  template struct ContactPoint<2>;
+  template class ContactSet<2>;
+} // namespace mpmcd

@@ -1,0 +1,156 @@
+#include <mpmcd/contact/contact_set.h>
+#include <mpmcd/contact/walls.h>
+
+#include <algorithm>
+
+namespace mpmcd
+{
+  template <int dim>
+  Walls<dim>::Walls(const Parameters<dim> &parameters)
+    : parameters(parameters)
+  {
+    for (const auto &wall : parameters.walls)
+      states.push_back({wall.point,
+                        wall.control == "stress" ?
+                          wall.max_speed * wall.normal :
+                          wall.velocity});
+    initial_height = parameters.box_walls.empty() ? 0. : box_height();
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  Walls<dim>::n_walls() const
+  {
+    return states.size();
+  }
+
+
+
+  template <int dim>
+  const WallState<dim> &
+  Walls<dim>::state(const unsigned int w) const
+  {
+    AssertIndexRange(w, states.size());
+    return states[w];
+  }
+
+
+
+  template <int dim>
+  WallState<dim> &
+  Walls<dim>::state(const unsigned int w)
+  {
+    AssertIndexRange(w, states.size());
+    return states[w];
+  }
+
+
+
+  template <int dim>
+  Tensor<1, dim>
+  Walls<dim>::force(const unsigned int     w,
+                    const ContactSet<dim> &contacts,
+                    const double           dt) const
+  {
+    Tensor<1, dim>        force;
+    const Vector<double> &contact_forces   = contacts.forces();
+    const Vector<double> &contact_impulses = contacts.impulses();
+    if (contact_forces.size() != 2 * contacts.n_contacts())
+      return force;
+    const bool with_impulses = contact_impulses.size() == contact_forces.size();
+    for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
+      if (contacts[c].wall == w)
+        {
+          // The step's force and the mean force of its start impulse.
+          double fn = contact_forces[2 * c], ft = contact_forces[2 * c + 1];
+          if (with_impulses)
+            {
+              fn += contact_impulses[2 * c] / dt;
+              ft += contact_impulses[2 * c + 1] / dt;
+            }
+          force -= fn * contacts[c].normal + ft * contacts[c].tangent;
+        }
+    return force;
+  }
+
+
+
+  template <int dim>
+  void
+  Walls<dim>::move(const double           time,
+                   const double           dt,
+                   const ContactSet<dim> &contacts)
+  {
+    for (unsigned int w = 0; w < states.size(); ++w)
+      {
+        WallState<dim>            &state = states[w];
+        const WallParameters<dim> &wall  = parameters.walls[w];
+        if (wall.control != "stress")
+          {
+            // Not accumulated step by step: the position stays exact.
+            state.point = wall.point + time * wall.velocity;
+            continue;
+          }
+        state.point += dt * state.velocity;
+        // Compressive stress: the bodies push the wall against its normal.
+        const double stress =
+          -(force(w, contacts, dt) * wall.normal) / box_width();
+        const double speed =
+          wall.max_speed *
+          std::clamp((wall.target_stress - stress) / wall.target_stress,
+                     -1.,
+                     1.);
+        state.velocity = speed * wall.normal;
+      }
+  }
+
+
+
+  template <int dim>
+  double
+  Walls<dim>::box_width() const
+  {
+    Assert(parameters.box_walls.size() == 4, ExcInternalError());
+    const unsigned int left  = parameters.box_walls[0];
+    const unsigned int right = parameters.box_walls[1];
+    return (states[right].point - states[left].point) *
+           parameters.walls[left].normal;
+  }
+
+
+
+  template <int dim>
+  double
+  Walls<dim>::box_height() const
+  {
+    Assert(parameters.box_walls.size() == 4, ExcInternalError());
+    const unsigned int bottom = parameters.box_walls[2];
+    const unsigned int top    = parameters.box_walls[3];
+    return (states[top].point - states[bottom].point) *
+           parameters.walls[bottom].normal;
+  }
+
+
+
+  template <int dim>
+  double
+  Walls<dim>::initial_box_height() const
+  {
+    return initial_height;
+  }
+
+
+
+  template <int dim>
+  void
+  Walls<dim>::set_initial_box_height(const double height)
+  {
+    initial_height = height;
+  }
+
+
+
+  template class Walls<2>;
+} // namespace mpmcd
