@@ -1,4 +1,5 @@
 #include <mpmcd/contact/contact_detector.h>
+#include <mpmcd/geometry/contact_frame.h>
 
 #include <algorithm>
 #include <cmath>
@@ -328,9 +329,8 @@ namespace mpmcd
               // tangent.
               if (parameters.gap_patch > 0)
                 {
-                  Tensor<1, dim> tangent;
-                  tangent[0] = -n[1];
-                  tangent[1] = n[0];
+                  const Tensor<1, dim> tangent =
+                    ContactFrame<dim>::tangent(n);
                   for (unsigned int k = 1; k <= n_side; ++k)
                     for (const double side : {-1., 1.})
                       {

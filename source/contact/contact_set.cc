@@ -1,5 +1,6 @@
 #include <mpmcd/contact/contact_set.h>
 #include <mpmcd/contact/walls.h>
+#include <mpmcd/geometry/contact_frame.h>
 
 #include <algorithm>
 
@@ -21,8 +22,7 @@ namespace mpmcd
     wall       = w;
     location   = x;
     normal     = n;
-    tangent[0] = -n[1];
-    tangent[1] = n[0];
+    tangent    = ContactFrame<dim>::tangent(n);
     gap        = g;
     friction   = mu;
     key        = k;

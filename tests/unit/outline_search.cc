@@ -14,7 +14,7 @@
 // deallog gets the number of queries and whether all agreed bit for bit;
 // how many needed the whole outline goes to std::cerr.
 
-#include <mpmcd/contact/outline.h>
+#include <mpmcd/geometry/outline.h>
 
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>

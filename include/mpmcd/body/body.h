@@ -2,7 +2,7 @@
 #define mpmcd_body_body_h
 
 #include <mpmcd/body/body_dofs.h>
-#include <mpmcd/contact/outline.h>
+#include <mpmcd/geometry/outline.h>
 #include <mpmcd/grid/background_grid.h>
 #include <mpmcd/time_integration/band_cholesky.h>
 

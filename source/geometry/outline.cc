@@ -1,4 +1,4 @@
-#include <mpmcd/contact/outline.h>
+#include <mpmcd/geometry/outline.h>
 
 #include <deal.II/base/exceptions.h>
 

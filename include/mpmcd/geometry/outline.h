@@ -1,5 +1,5 @@
-#ifndef mpmcd_contact_outline_h
-#define mpmcd_contact_outline_h
+#ifndef mpmcd_geometry_outline_h
+#define mpmcd_geometry_outline_h
 
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>

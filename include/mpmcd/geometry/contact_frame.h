@@ -1,0 +1,54 @@
+#ifndef mpmcd_geometry_contact_frame_h
+#define mpmcd_geometry_contact_frame_h
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/tensor.h>
+
+namespace mpmcd
+{
+  using namespace dealii;
+
+  /**
+   * The contact frame of a unit normal: the tangent directions along which
+   * friction acts. In 2D one tangent, the normal turned by +90 degrees; in
+   * 3D two (an implementation to add: the contact problem then has three
+   * unknowns per contact).
+   */
+  template <int dim>
+  struct ContactFrame
+  {
+    /** Number of tangent directions. */
+    static constexpr unsigned int n_tangents = dim - 1;
+
+    /**
+     * The tangent of the unit normal @p n.
+     */
+    static Tensor<1, dim>
+    tangent(const Tensor<1, dim> &n);
+  };
+
+
+
+  template <int dim>
+  Tensor<1, dim>
+  ContactFrame<dim>::tangent(const Tensor<1, dim> &)
+  {
+    AssertThrow(false, ExcNotImplemented());
+    return Tensor<1, dim>();
+  }
+
+
+
+  /** The 2D frame: the normal turned by +90 degrees. */
+  template <>
+  inline Tensor<1, 2>
+  ContactFrame<2>::tangent(const Tensor<1, 2> &n)
+  {
+    Tensor<1, 2> t;
+    t[0] = -n[1];
+    t[1] = n[0];
+    return t;
+  }
+} // namespace mpmcd
+
+#endif
