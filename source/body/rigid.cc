@@ -243,22 +243,19 @@ namespace mpmcd
     // Per rigid body, its contacts with their sign (+1 on side a) and arm.
     std::vector<std::vector<std::tuple<unsigned int, double, Tensor<1, dim>>>>
       on_body(bodies.size());
-    for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
-      for (unsigned int side = 0; side < 2; ++side)
-        {
-          const unsigned int b =
-            side == 0 ? contacts[c].body_a : contacts[c].body_b;
-          if (b == numbers::invalid_unsigned_int || !is_rigid(b))
-            continue;
-          const auto &nodes =
-            side == 0 ? contacts[c].nodes_a : contacts[c].nodes_b;
-          Tensor<1, dim> arm;
-          for (const auto &[k, w] : nodes)
-            arm +=
-              w * (grid.node_location(bodies[b].field.dofs.global_node(k)) -
-                   bodies[b].rigid_state.center);
-          on_body[b].emplace_back(c, side == 0 ? 1. : -1., arm);
-        }
+    contacts.for_each_side(
+      [&](const unsigned int                                  c,
+          const unsigned int                                  b,
+          const double                                        sign,
+          const std::vector<std::pair<unsigned int, double>> &nodes) {
+        if (!is_rigid(b))
+          return;
+        Tensor<1, dim> arm;
+        for (const auto &[k, w] : nodes)
+          arm += w * (grid.node_location(bodies[b].field.dofs.global_node(k)) -
+                      bodies[b].rigid_state.center);
+        on_body[b].emplace_back(c, sign, arm);
+      });
 
     const auto cross = [](const Tensor<1, dim> &r, const Tensor<1, dim> &d) {
       return r[0] * d[1] - r[1] * d[0];

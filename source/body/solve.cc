@@ -265,20 +265,18 @@ namespace mpmcd
   {
     // The instantaneous compliance W = H M^-1 H^T of the lumped masses: the
     // contacts couple where they share a node of a body.
-    const unsigned int n = contacts.n_contacts();
     std::map<std::pair<unsigned int, unsigned int>,
              std::vector<std::pair<unsigned int, double>>>
       at_node;
-    for (unsigned int c = 0; c < n; ++c)
-      {
-        if (!is_rigid(contacts[c].body_a))
-          for (const auto &[k, w] : contacts[c].nodes_a)
-            at_node[{contacts[c].body_a, k}].emplace_back(c, w);
-        if (contacts[c].body_b != numbers::invalid_unsigned_int &&
-            !is_rigid(contacts[c].body_b))
-          for (const auto &[k, w] : contacts[c].nodes_b)
-            at_node[{contacts[c].body_b, k}].emplace_back(c, -w);
-      }
+    contacts.for_each_side(
+      [&](const unsigned int                                  c,
+          const unsigned int                                  b,
+          const double                                        sign,
+          const std::vector<std::pair<unsigned int, double>> &nodes) {
+        if (!is_rigid(b))
+          for (const auto &[k, w] : nodes)
+            at_node[{b, k}].emplace_back(c, sign * w);
+      });
     for (const auto &[node, list] : at_node)
       {
         const double m = bodies[node.first].field.mass[node.second * dim];

@@ -102,20 +102,19 @@ namespace mpmcd
         std::vector<std::vector<double>> node_status(bodies.n_bodies());
         for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
           node_status[b].assign(bodies.body(b).field.dofs.n_nodes(), -1.);
-        for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
-          {
+        contacts.for_each_side(
+          [&](const unsigned int c,
+              const unsigned int b,
+              const double,
+              const std::vector<std::pair<unsigned int, double>> &nodes) {
             const double status =
               have_status ?
                 static_cast<double>(
                   contact_status(contacts.problem(), contacts.forces(), c)) :
                 0.;
-            for (const auto &[k, w] : contacts[c].nodes_a)
-              node_status[contacts[c].body_a][k] =
-                std::max(node_status[contacts[c].body_a][k], status);
-            for (const auto &[k, w] : contacts[c].nodes_b)
-              node_status[contacts[c].body_b][k] =
-                std::max(node_status[contacts[c].body_b][k], status);
-          }
+            for (const auto &[k, w] : nodes)
+              node_status[b][k] = std::max(node_status[b][k], status);
+          });
 
         PointOutput<dim> nodes;
         nodes.reinit({{"body_id", 1},

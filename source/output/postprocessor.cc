@@ -3,8 +3,8 @@
 #include <mpmcd/body/point_properties.h>
 #include <mpmcd/contact/contact_set.h>
 #include <mpmcd/contact/contact_solver.h>
-#include <mpmcd/contact/polygon_overlap.h>
 #include <mpmcd/contact/walls.h>
+#include <mpmcd/geometry/overlap.h>
 #include <mpmcd/output/postprocessor.h>
 #include <mpmcd/time_integration/time_stepper.h>
 
@@ -432,8 +432,8 @@ namespace mpmcd
     // The outlines are the same on every rank: no communication.
     double area = 0;
     for (const auto &[a, b] : pairs)
-      area += overlap_area(bodies.body(a).outline.markers(),
-                           bodies.body(b).outline.markers());
+      area += overlap_measure<dim>(bodies.body(a).outline.markers(),
+                                   bodies.body(b).outline.markers());
     return area;
   }
 

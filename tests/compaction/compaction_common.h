@@ -12,7 +12,7 @@
 #ifndef mpmcd_tests_compaction_common_h
 #define mpmcd_tests_compaction_common_h
 
-#include <mpmcd/contact/polygon_overlap.h>
+#include <mpmcd/geometry/overlap.h>
 
 #include <sstream>
 

@@ -143,6 +143,25 @@ namespace mpmcd
                  Vector<double>       &nodal) const;
 
     /**
+     * The sparse structure of H, contact by contact and side by side: calls
+     * @p f(c, body, sign, nodes) for each contact c in order with its body
+     * a (sign +1) and, unless it is a wall contact, its body b (sign -1),
+     * where nodes are the body's compact nodes and interpolation weights.
+     * Row (c, r) of H on that body has the entries sign w d_r at the nodes.
+     */
+    template <typename Function>
+    void
+    for_each_side(const Function &f) const
+    {
+      for (unsigned int c = 0; c < contacts.size(); ++c)
+        {
+          f(c, contacts[c].body_a, 1., contacts[c].nodes_a);
+          if (contacts[c].body_b != numbers::invalid_unsigned_int)
+            f(c, contacts[c].body_b, -1., contacts[c].nodes_b);
+        }
+    }
+
+    /**
      * One column of H^T on body @p b: the nodal force of a unit force along
      * direction @p r (0 normal, 1 tangent) of contact @p c.
      */

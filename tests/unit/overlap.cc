@@ -1,5 +1,5 @@
-// mpmcd::overlap_area, the area covered by two polygons at once, and the
-// helpers polygon_area, polygon_bounding_box and point_in_polygon:
+// mpmcd::overlap_measure<2>, the area covered by two polygons at once (by
+// Boost.Geometry), and the helpers polygon_area and point_in_polygon:
 // - squares by hand: offset, disjoint, nested; the order of the arguments
 //   and a clockwise argument do not matter;
 // - regular 4096-gons against the circle-circle lens area and against
@@ -13,11 +13,20 @@
 //   fan triangles;
 // - random x-monotone lattice polygons shifted by multiples of 1/2 (full
 //   of collinear edges in both directions and vertices on vertices and
-//   edges), against the exact area from their cells.
+//   edges), against the exact area from their cells;
+// - wrinkled 1000-gons (star-shaped, like pressed outlines) against clipped
+//   fan triangles;
+// - nearly degenerate pairs (vertices within ulps of the other's edges,
+//   moved by 1e-17 to 1e-10, rotated by tiny angles) against clipping,
+//   every one of 3000 within 1e-13;
+// - self-crossing polygons (a bow tie by hand, wrinkles that loop over
+//   themselves in either direction) against the integral of the product of
+//   the winding numbers by fine scanlines (exact along each line, midpoint
+//   rule across).
 // deallog gets only OK/FAILED; the measured errors and the time per
 // evaluation go to std::cerr.
 
-#include <mpmcd/contact/polygon_overlap.h>
+#include <mpmcd/geometry/overlap.h>
 
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/point.h>
@@ -28,6 +37,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "../tests.h"
@@ -145,9 +155,9 @@ namespace
     double     sum = 0;
     for (const Polygon &s : ta)
       {
-        const BoundingBox<2> bs = mpmcd::polygon_bounding_box(s);
+        const BoundingBox<2> bs(s);
         for (const Polygon &t : tb)
-          if (bs.get_neighbor_type(mpmcd::polygon_bounding_box(t)) !=
+          if (bs.get_neighbor_type(BoundingBox<2>(t)) !=
               NeighborType::not_neighbors)
             sum += mpmcd::polygon_area(clip_convex(s, t));
       }
@@ -244,6 +254,84 @@ namespace
   }
 
 
+  // The integral of w_a w_b over the plane, w_p the winding number of the
+  // polygon p oriented by its signed area (reversed if negative), by the
+  // midpoint rule over @p rows horizontal lines across the common y range,
+  // exact along each line (w_a w_b is constant between crossings).
+  double
+  winding_reference(const Polygon &a, const Polygon &b, const unsigned int rows)
+  {
+    const BoundingBox<2> box_a(a), box_b(b);
+    const double y0 = std::max(box_a.lower_bound(1), box_b.lower_bound(1));
+    const double y1 = std::min(box_a.upper_bound(1), box_b.upper_bound(1));
+    if (!(y1 > y0))
+      return 0;
+    const double sign_a = mpmcd::polygon_area(a) < 0 ? -1 : 1;
+    const double sign_b = mpmcd::polygon_area(b) < 0 ? -1 : 1;
+    const double h      = (y1 - y0) / rows;
+    double       sum    = 0;
+    // Crossings: x, the change of the winding number of a, of b.
+    std::vector<std::array<double, 3>> crossings;
+    for (unsigned int r = 0; r < rows; ++r)
+      {
+        const double y = y0 + (r + 0.5) * h;
+        crossings.clear();
+        for (const auto &[p, sign, which] :
+             {std::make_tuple(&a, sign_a, 0), std::make_tuple(&b, sign_b, 1)})
+          for (unsigned int k = 0; k < p->size(); ++k)
+            {
+              const Point<2> &x0 = (*p)[k], &x1 = (*p)[(k + 1) % p->size()];
+              if ((x0[1] > y) == (x1[1] > y))
+                continue;
+              const double x =
+                x0[0] + (y - x0[1]) / (x1[1] - x0[1]) * (x1[0] - x0[0]);
+              // w(x) counts the edges to the right of x, +1 upwards.
+              const double change = (x1[1] > x0[1] ? -1 : 1) * sign;
+              crossings.push_back(
+                {{x, which == 0 ? change : 0., which == 1 ? change : 0.}});
+            }
+        std::sort(crossings.begin(), crossings.end());
+        double w_a = 0, w_b = 0, line = 0;
+        for (unsigned int k = 0; k < crossings.size(); ++k)
+          {
+            if (k > 0)
+              line += w_a * w_b * (crossings[k][0] - crossings[k - 1][0]);
+            w_a += crossings[k][1];
+            w_b += crossings[k][2];
+          }
+        sum += line * h;
+      }
+    return sum;
+  }
+
+
+  // The closed curve c + r (cos phi, sin phi) + rho (cos(k phi + theta),
+  // sin(k phi + theta)) at n values of phi, also shaken by @p noise times
+  // rho: for |k| rho > r its wrinkles loop over themselves (in the curve's
+  // direction for k > 0, against it for k < 0).
+  Polygon
+  looping(const unsigned int n,
+          const Point<2>    &c,
+          const double       r,
+          const double       rho,
+          const int          k,
+          const double       theta,
+          const double       noise,
+          std::mt19937      &rng)
+  {
+    std::uniform_real_distribution<double> u(-1, 1);
+    Polygon                                p(n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const double phi = 2 * M_PI * i / n;
+        p[i]             = c + r * Point<2>(std::cos(phi), std::sin(phi)) +
+               rho * Point<2>(std::cos(k * phi + theta) + noise * u(rng),
+                              std::sin(k * phi + theta) + noise * u(rng));
+      }
+    return p;
+  }
+
+
   // The polygon @p p moved by @p shift.
   Polygon
   shifted(Polygon p, const Tensor<1, 2> &shift)
@@ -270,22 +358,23 @@ namespace
     const Polygon unit = rectangle(0, 0, 1, 1);
     const Polygon moved =
       shifted(unit, Tensor<1, 2>({0.3, 0.4})); // overlap 0.7 x 0.6
-    const double  offset   = mpmcd::overlap_area(unit, moved);
-    const double  disjoint = mpmcd::overlap_area(unit, rectangle(1.5, 0, 2, 1));
-    const Polygon inner    = rectangle(0.25, 0.125, 0.75, 0.625);
-    const double  nested   = mpmcd::overlap_area(unit, inner);
-    const double  nested_swapped = mpmcd::overlap_area(inner, unit);
-    const double  clockwise      = mpmcd::overlap_area(reversed(unit), moved);
+    const double offset = mpmcd::overlap_measure<2>(unit, moved);
+    const double disjoint =
+      mpmcd::overlap_measure<2>(unit, rectangle(1.5, 0, 2, 1));
+    const Polygon inner          = rectangle(0.25, 0.125, 0.75, 0.625);
+    const double  nested         = mpmcd::overlap_measure<2>(unit, inner);
+    const double  nested_swapped = mpmcd::overlap_measure<2>(inner, unit);
+    const double  clockwise = mpmcd::overlap_measure<2>(reversed(unit), moved);
     const double  both_clockwise =
-      mpmcd::overlap_area(reversed(moved), reversed(unit));
+      mpmcd::overlap_measure<2>(reversed(moved), reversed(unit));
     std::cerr << "squares: offset " << offset - 0.42 << ", disjoint "
               << disjoint << ", nested " << nested - 0.25 << " / "
               << nested_swapped - 0.25 << ", clockwise " << clockwise - 0.42
               << " / " << both_clockwise - 0.42 << std::endl;
     mpmcd_tests::check("unit squares offset by (0.3, 0.4): 0.42 (1e-14)",
                        std::abs(offset - 0.42) < 1e-14 &&
-                         std::abs(mpmcd::overlap_area(moved, unit) - 0.42) <
-                           1e-14);
+                         std::abs(mpmcd::overlap_measure<2>(moved, unit) -
+                                  0.42) < 1e-14);
     mpmcd_tests::check("disjoint squares: 0", disjoint == 0);
     mpmcd_tests::check("square inside a square: its area (1e-14)",
                        std::abs(nested - 0.25) < 1e-14 &&
@@ -295,13 +384,9 @@ namespace
                          std::abs(both_clockwise - 0.42) < 1e-14);
 
     // The helpers.
-    const BoundingBox<2> box = mpmcd::polygon_bounding_box(moved);
-    mpmcd_tests::check(
-      "polygon_area: +1 counter-clockwise, -1 clockwise; bounding box",
-      mpmcd::polygon_area(unit) == 1 &&
-        mpmcd::polygon_area(reversed(unit)) == -1 &&
-        box.get_boundary_points().first.distance(Point<2>(0.3, 0.4)) < 1e-15 &&
-        box.get_boundary_points().second.distance(Point<2>(1.3, 1.4)) < 1e-15);
+    mpmcd_tests::check("polygon_area: +1 counter-clockwise, -1 clockwise",
+                       mpmcd::polygon_area(unit) == 1 &&
+                         mpmcd::polygon_area(reversed(unit)) == -1);
     const Polygon l     = {Point<2>(0, 0),
                            Point<2>(2, 0),
                            Point<2>(2, 1),
@@ -339,13 +424,13 @@ namespace
     for (const double d : {0.2, 1.0, 1.9})
       {
         const Polygon b       = regular(n, r, Point<2>(d, 0));
-        const double  ab      = mpmcd::overlap_area(a, b);
-        const double  ba      = mpmcd::overlap_area(b, a);
+        const double  ab      = mpmcd::overlap_measure<2>(a, b);
+        const double  ba      = mpmcd::overlap_measure<2>(b, a);
         const double  exact   = lens_area(r, d);
         const double  clipped = mpmcd::polygon_area(clip_convex(a, b));
         const double  shift_ab =
-          mpmcd::overlap_area(shifted(a, Tensor<1, 2>({1000., -500.})),
-                              shifted(b, Tensor<1, 2>({1000., -500.})));
+          mpmcd::overlap_measure<2>(shifted(a, Tensor<1, 2>({1000., -500.})),
+                                    shifted(b, Tensor<1, 2>({1000., -500.})));
         std::cerr << "lens d = " << d << ": " << ab << ", circle lens " << exact
                   << ", relative error "
                   << mpmcd_tests::relative_difference(ab, exact)
@@ -377,17 +462,17 @@ namespace
                        far_away < 1e-9);
 
     // Identical polygons: every edge coincides.
-    const double same = mpmcd::overlap_area(a, a);
+    const double same = mpmcd::overlap_measure<2>(a, a);
     const double tiny =
-      mpmcd::overlap_area(a, shifted(a, Tensor<1, 2>({1e-9, 0.})));
+      mpmcd::overlap_measure<2>(a, shifted(a, Tensor<1, 2>({1e-9, 0.})));
     // Touching at the vertex at 45 degrees (up to rounding).
     const double touching =
-      mpmcd::overlap_area(a,
-                          regular(n,
-                                  r,
-                                  Point<2>(2 * std::cos(M_PI / 4),
-                                           2 * std::sin(M_PI / 4)),
-                                  5 * M_PI / 4));
+      mpmcd::overlap_measure<2>(a,
+                                regular(n,
+                                        r,
+                                        Point<2>(2 * std::cos(M_PI / 4),
+                                                 2 * std::sin(M_PI / 4)),
+                                        5 * M_PI / 4));
     std::cerr << "4096-gon with itself: relative "
               << mpmcd_tests::relative_difference(same, mpmcd::polygon_area(a))
               << "; moved by 1e-9: " << tiny - (mpmcd::polygon_area(a) - 2e-9)
@@ -424,10 +509,10 @@ namespace
                                Point<2>(1, 1.8),
                                Point<2>(0.2, 1),
                                Point<2>(1, 0.2)};
-    const double  s         = mpmcd::overlap_area(l, square);
-    const double  s_swapped = mpmcd::overlap_area(square, l);
-    const double  d         = mpmcd::overlap_area(l, diamond);
-    const double  d_swapped = mpmcd::overlap_area(diamond, l);
+    const double  s         = mpmcd::overlap_measure<2>(l, square);
+    const double  s_swapped = mpmcd::overlap_measure<2>(square, l);
+    const double  d         = mpmcd::overlap_measure<2>(l, diamond);
+    const double  d_swapped = mpmcd::overlap_measure<2>(diamond, l);
     std::cerr << "L: square " << s - 1.14 << " / " << s_swapped - 1.14
               << ", diamond " << d - 0.96 << " / " << d_swapped - 0.96
               << std::endl;
@@ -442,8 +527,8 @@ namespace
     // The square filling the notch touches the L along two edges (in
     // opposite directions): zero, though the boxes overlap.
     const Polygon notch = rectangle(1, 1, 2, 2);
-    const double  n0    = mpmcd::overlap_area(l, notch);
-    const double  n1    = mpmcd::overlap_area(notch, l);
+    const double  n0    = mpmcd::overlap_measure<2>(l, notch);
+    const double  n1    = mpmcd::overlap_measure<2>(notch, l);
     std::cerr << "L and its notch: " << n0 << " / " << n1 << std::endl;
     mpmcd_tests::check("L-shape and the square filling its notch: 0 (1e-14)",
                        std::abs(n0) < 1e-14 && std::abs(n1) < 1e-14);
@@ -454,24 +539,28 @@ namespace
   void
   check_degenerate()
   {
-    const Polygon unit   = rectangle(0, 0, 1, 1);
-    const double  shared = mpmcd::overlap_area(unit, rectangle(1, 0, 2, 1));
-    const double  same   = mpmcd::overlap_area(unit, unit);
-    const double  same_reversed = mpmcd::overlap_area(unit, reversed(unit));
-    const double  tiny =
-      mpmcd::overlap_area(unit, shifted(unit, Tensor<1, 2>({1e-9, 0.})));
-    const double half = mpmcd::overlap_area(unit, rectangle(0.5, 0, 1.5, 1));
+    const Polygon unit = rectangle(0, 0, 1, 1);
+    const double  shared =
+      mpmcd::overlap_measure<2>(unit, rectangle(1, 0, 2, 1));
+    const double same = mpmcd::overlap_measure<2>(unit, unit);
+    const double same_reversed =
+      mpmcd::overlap_measure<2>(unit, reversed(unit));
+    const double tiny =
+      mpmcd::overlap_measure<2>(unit, shifted(unit, Tensor<1, 2>({1e-9, 0.})));
+    const double half =
+      mpmcd::overlap_measure<2>(unit, rectangle(0.5, 0, 1.5, 1));
     const double half_swapped =
-      mpmcd::overlap_area(rectangle(0.5, 0, 1.5, 1), unit);
+      mpmcd::overlap_measure<2>(rectangle(0.5, 0, 1.5, 1), unit);
     // A corner in common and two partly shared edges.
-    const double corner = mpmcd::overlap_area(unit, rectangle(0, 0, 0.5, 0.25));
+    const double corner =
+      mpmcd::overlap_measure<2>(unit, rectangle(0, 0, 0.5, 0.25));
     // A partly shared edge in opposite directions with an overlap elsewhere
     // impossible for squares; here a triangle standing on the top edge
     // from outside, its base on the edge, and one pointing into the square
     // with its tip on the bottom edge.
-    const double standing = mpmcd::overlap_area(
+    const double standing = mpmcd::overlap_measure<2>(
       unit, {Point<2>(0.2, 1), Point<2>(0.8, 1), Point<2>(0.5, 1.5)});
-    const double tip = mpmcd::overlap_area(
+    const double tip = mpmcd::overlap_measure<2>(
       unit, {Point<2>(0.5, 0), Point<2>(0.8, 1.5), Point<2>(0.2, 1.5)});
     // A repeated vertex and collinear vertices.
     const Polygon repeated = {Point<2>(0, 0),
@@ -482,9 +571,10 @@ namespace
                               Point<2>(0, 1),
                               Point<2>(0, 0.5)};
     const double  rep =
-      mpmcd::overlap_area(repeated, shifted(unit, Tensor<1, 2>({0.3, 0.4})));
+      mpmcd::overlap_measure<2>(repeated,
+                                shifted(unit, Tensor<1, 2>({0.3, 0.4})));
     const double few =
-      mpmcd::overlap_area(unit, {Point<2>(0, 0), Point<2>(1, 1)});
+      mpmcd::overlap_measure<2>(unit, {Point<2>(0, 0), Point<2>(1, 1)});
     std::cerr << "degenerate: shared edge " << shared << ", identical "
               << same - 1 << " (reversed " << same_reversed - 1
               << "), moved by 1e-9 " << tiny - (1 - 1e-9) << ", half "
@@ -534,11 +624,12 @@ namespace
           x =
             c + Point<2>(std::cos(angle) * sx * x[0] - std::sin(angle) * x[1],
                          std::sin(angle) * sx * x[0] + std::cos(angle) * x[1]);
-        const double ab        = mpmcd::overlap_area(a, b);
+        const double ab        = mpmcd::overlap_measure<2>(a, b);
         const double reference = mpmcd::polygon_area(clip_convex(a, b));
         convex_error = std::max(convex_error, std::abs(ab - reference));
         convex_symmetry =
-          std::max(convex_symmetry, std::abs(ab - mpmcd::overlap_area(b, a)));
+          std::max(convex_symmetry,
+                   std::abs(ab - mpmcd::overlap_measure<2>(b, a)));
       }
 
     // Star-shaped against star-shaped.
@@ -548,11 +639,12 @@ namespace
         const Point<2> ca(0, 0), cb(1.5 * u(rng), 1.5 * u(rng));
         const Polygon  a  = random_star(80, ca, 1, rng);
         const Polygon  b  = random_star(60, cb, 0.3 + std::abs(u(rng)), rng);
-        const double   ab = mpmcd::overlap_area(a, b);
+        const double   ab = mpmcd::overlap_measure<2>(a, b);
         star_error =
           std::max(star_error, std::abs(ab - fan_reference(a, ca, b, cb)));
         star_symmetry =
-          std::max(star_symmetry, std::abs(ab - mpmcd::overlap_area(b, a)));
+          std::max(star_symmetry,
+                   std::abs(ab - mpmcd::overlap_measure<2>(b, a)));
       }
 
     // Lattice polygons shifted by multiples of 1/2, and mapped by the
@@ -581,9 +673,9 @@ namespace
         const Polygon ma = map(a), mb = map(moved);
         lattice_error = std::max(
           {lattice_error,
-           std::abs(mpmcd::overlap_area(ma, mb) - reference),
-           std::abs(mpmcd::overlap_area(mb, ma) - reference),
-           std::abs(mpmcd::overlap_area(reversed(ma), mb) - reference)});
+           std::abs(mpmcd::overlap_measure<2>(ma, mb) - reference),
+           std::abs(mpmcd::overlap_measure<2>(mb, ma) - reference),
+           std::abs(mpmcd::overlap_measure<2>(reversed(ma), mb) - reference)});
       }
 
     // A small polygon whose box lies inside the box of a large one (the
@@ -600,16 +692,17 @@ namespace
                                                  distance * std::sin(angle)));
           const double  reference =
             mpmcd::polygon_area(clip_convex(small, large));
-          inner_error =
-            std::max({inner_error,
-                      std::abs(mpmcd::overlap_area(small, large) - reference),
-                      std::abs(mpmcd::overlap_area(large, small) - reference)});
+          inner_error = std::max(
+            {inner_error,
+             std::abs(mpmcd::overlap_measure<2>(small, large) - reference),
+             std::abs(mpmcd::overlap_measure<2>(large, small) - reference)});
         }
     // Nearly degenerate: a convex polygon against a copy with vertices moved
     // by 1e-17 to 1e-10 (many by zero or one ulp), or with vertices
     // inserted on its edges (rounded: within an ulp of the edges), or
     // rotated by a tiny angle.
-    double near_error = 0;
+    double       near_error    = 0;
+    unsigned int near_failures = 0;
     for (unsigned int k = 0; k < 3000; ++k)
       {
         const unsigned int n = 3 + k % 30;
@@ -637,18 +730,26 @@ namespace
               Point<2>(std::cos(eps) * a[i][0] - std::sin(eps) * a[i][1],
                        std::sin(eps) * a[i][0] + std::cos(eps) * a[i][1]));
         const double reference = mpmcd::polygon_area(clip_convex(b, a));
-        near_error =
-          std::max({near_error,
-                    std::abs(mpmcd::overlap_area(a, b) - reference),
-                    std::abs(mpmcd::overlap_area(b, a) - reference)});
+        const double error =
+          std::max(std::abs(mpmcd::overlap_measure<2>(a, b) - reference),
+                   std::abs(mpmcd::overlap_measure<2>(b, a) - reference));
+        near_error = std::max(near_error, error);
+        // Every pair that misses the tolerance is reported (none should).
+        if (error >= 1e-13)
+          {
+            ++near_failures;
+            std::cerr << "nearly degenerate pair " << k << " (case " << k % 3
+                      << ", " << n << " vertices, eps " << eps << "): error "
+                      << error << " of " << reference << std::endl;
+          }
       }
 
     std::cerr << "random: star vs convex " << convex_error << " (symmetry "
               << convex_symmetry << "), star vs star " << star_error
               << " (symmetry " << star_symmetry << "), lattice "
               << lattice_error << ", small in the box of a large "
-              << inner_error << ", nearly degenerate " << near_error
-              << std::endl;
+              << inner_error << ", nearly degenerate " << near_error << " ("
+              << near_failures << " failures)" << std::endl;
     mpmcd_tests::check("100 random non-convex vs convex polygons: clipping "
                        "(1e-12)",
                        convex_error < 1e-12 && convex_symmetry < 1e-13);
@@ -663,7 +764,138 @@ namespace
                        inner_error < 1e-12);
     mpmcd_tests::check("3000 nearly degenerate pairs (vertices within ulps of "
                        "the other's edges): clipping (1e-13)",
-                       near_error < 1e-13);
+                       near_error < 1e-13 && near_failures == 0);
+  }
+
+
+  // Wrinkled outlines: star-shaped 1000-gons, and polygons that cross
+  // themselves.
+  void
+  check_wrinkled()
+  {
+    std::mt19937                           rng(20240613);
+    std::uniform_real_distribution<double> u(-1, 1);
+
+    // Star-shaped wrinkled 1000-gons (radius 1 + 0.01 sin(37 phi) + noise
+    // 0.003) at distances 1.0 to 1.99, in both orientations.
+    const auto wrinkled = [&](const Point<2> &c) {
+      Polygon      p(1000);
+      const double phase = M_PI * u(rng);
+      for (unsigned int i = 0; i < p.size(); ++i)
+        {
+          const double phi = 2 * M_PI * (i + 0.3 * u(rng)) / p.size();
+          const double rho =
+            1 + 0.01 * std::sin(37 * phi + phase) + 0.003 * u(rng);
+          p[i] = c + rho * Point<2>(std::cos(phi), std::sin(phi));
+        }
+      return p;
+    };
+    double star_error = 0, star_symmetry = 0, star_orientation = 0;
+    for (unsigned int k = 0; k < 8; ++k)
+      {
+        const double   d = 1 + 0.99 * std::abs(u(rng)), angle = M_PI * u(rng);
+        const Point<2> ca(0, 0), cb(d * std::cos(angle), d * std::sin(angle));
+        const Polygon  a = wrinkled(ca), b = wrinkled(cb);
+        const double   ab        = mpmcd::overlap_measure<2>(a, b);
+        const double   reference = fan_reference(a, ca, b, cb);
+        star_error = std::max(star_error, std::abs(ab - reference) / reference);
+        star_symmetry =
+          std::max(star_symmetry,
+                   std::abs(ab - mpmcd::overlap_measure<2>(b, a)) / reference);
+        star_orientation = std::max(
+          {star_orientation,
+           std::abs(ab - mpmcd::overlap_measure<2>(reversed(a), b)) / reference,
+           std::abs(ab - mpmcd::overlap_measure<2>(b, reversed(a))) /
+             reference});
+      }
+
+    // The bow tie (0, 0), (3, 1.5), (3, 0), (0, 1): it crosses itself at
+    // (1.2, 0.6) into a counter-clockwise lobe of area 0.6 on the left and
+    // a clockwise one of 1.35 on the right; its signed area is -0.75, so
+    // it is reversed, and the right lobe counts +1, the left one -1.
+    const Polygon bow = {Point<2>(0, 0),
+                         Point<2>(3, 1.5),
+                         Point<2>(3, 0),
+                         Point<2>(0, 1)};
+    const double  all = mpmcd::overlap_measure<2>(bow, rectangle(-1, -1, 4, 2));
+    // The part of the right lobe with x > 2: the lobe less the similar
+    // triangle with x < 2 (0.8 of its height 1.8): 1.35 (1 - 16/81) = 13/12,
+    // more than the signed area (no clipping to it for self-crossings).
+    const double right = mpmcd::overlap_measure<2>(rectangle(2, -1, 4, 2), bow);
+    // The part of the left lobe with x < 1 counts negative: clipped to 0.
+    const double left = mpmcd::overlap_measure<2>(bow, rectangle(-1, -1, 1, 2));
+    std::cerr << "bow tie: whole " << all - 0.75 << ", right part "
+              << right - 13. / 12 << ", left part " << left << std::endl;
+
+    // Wrinkles looping over themselves: k rho > r, both directions, with
+    // noise, against each other and against simple polygons.
+    double loop_error = 0, loop_symmetry = 0, loop_orientation = 0;
+    for (unsigned int m = 0; m < 12; ++m)
+      {
+        const int     k_a = (m % 2 == 0 ? 1 : -1) * (9 + m);
+        const int     k_b = (m % 3 == 0 ? -1 : 1) * (14 + m);
+        const double  d = 1.2 + 0.6 * std::abs(u(rng)), angle = M_PI * u(rng);
+        const Polygon a = looping(
+          400, Point<2>(0, 0), 1, 1.5 / (9 + m), k_a, M_PI * u(rng), 0.02, rng);
+        const Polygon b =
+          m % 4 == 3 ?
+            regular(300,
+                    0.8,
+                    Point<2>(d * std::cos(angle), d * std::sin(angle))) :
+            looping(300,
+                    Point<2>(d * std::cos(angle), d * std::sin(angle)),
+                    0.8,
+                    1.3 * 0.8 / (14 + m),
+                    k_b,
+                    M_PI * u(rng),
+                    0.02,
+                    rng);
+        const double ab        = mpmcd::overlap_measure<2>(a, b);
+        const double reference = winding_reference(a, b, 80000);
+        loop_error = std::max(loop_error, std::abs(ab - reference) / reference);
+        loop_symmetry =
+          std::max(loop_symmetry,
+                   std::abs(ab - mpmcd::overlap_measure<2>(b, a)) / reference);
+        loop_orientation =
+          std::max(loop_orientation,
+                   std::abs(
+                     ab - mpmcd::overlap_measure<2>(reversed(b), reversed(a))) /
+                     reference);
+      }
+    // The scanline reference itself on a simple pair (the lens of unit
+    // 1000-gons at d = 1): against the overlap.
+    const Polygon disk  = regular(1000, 1, Point<2>(0, 0));
+    const Polygon moved = regular(1000, 1, Point<2>(1, 0.1), 0.2);
+    const double  reference_check =
+      std::abs(winding_reference(disk, moved, 20000) -
+               mpmcd::overlap_measure<2>(disk, moved)) /
+      mpmcd::overlap_measure<2>(disk, moved);
+
+    std::cerr << "wrinkled: star-shaped 1000-gons relative " << star_error
+              << " (symmetry " << star_symmetry << ", reversed "
+              << star_orientation << "); looping wrinkles relative "
+              << loop_error << " (symmetry " << loop_symmetry << ", reversed "
+              << loop_orientation << "); scanlines on a simple lens "
+              << reference_check << std::endl;
+    mpmcd_tests::check("8 wrinkled star-shaped 1000-gon pairs: clipped fan "
+                       "triangles, symmetric, either orientation "
+                       "(relative 1e-12)",
+                       star_error < 1e-12 && star_symmetry < 1e-12 &&
+                         star_orientation < 1e-12);
+    mpmcd_tests::check("bow tie: its signed area 0.75 in a large square, the "
+                       "positive lobe's part 13/12, the negative lobe's part "
+                       "clipped to 0 (1e-14)",
+                       std::abs(all - 0.75) < 1e-14 &&
+                         std::abs(right - 13. / 12) < 1e-14 && left == 0);
+    mpmcd_tests::check("scanline reference on a simple 1000-gon lens "
+                       "(relative 1e-7)",
+                       reference_check < 1e-7);
+    mpmcd_tests::check("12 pairs with wrinkles looping over themselves: the "
+                       "integral of the product of the winding numbers "
+                       "(relative 1e-7), symmetric, either orientation "
+                       "(relative 1e-12)",
+                       loop_error < 1e-7 && loop_symmetry < 1e-12 &&
+                         loop_orientation < 1e-12);
   }
 
 
@@ -678,7 +910,7 @@ namespace
         double        sum = 0;
         const auto    t0  = std::chrono::steady_clock::now();
         for (unsigned int k = 0; k < 1000; ++k)
-          sum += mpmcd::overlap_area(a, b);
+          sum += mpmcd::overlap_measure<2>(a, b);
         const auto t1 = std::chrono::steady_clock::now();
         std::cerr << "1000 evaluations of 1000-gon lenses at d = " << d << ": "
                   << std::chrono::duration<double>(t1 - t0).count()
@@ -700,5 +932,6 @@ main(int argc, char **argv)
   check_l_shape();
   check_degenerate();
   check_random();
+  check_wrinkled();
   time_lenses();
 }
