@@ -12,7 +12,10 @@
 
 #include <boost/geometry/algorithms/area.hpp>
 #include <boost/geometry/algorithms/covered_by.hpp>
+#include <boost/geometry/algorithms/difference.hpp>
 #include <boost/geometry/algorithms/intersection.hpp>
+#include <boost/geometry/algorithms/intersects.hpp>
+#include <boost/geometry/algorithms/union.hpp>
 #include <boost/geometry/core/cs.hpp>
 #include <boost/geometry/geometries/multi_polygon.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
@@ -327,6 +330,41 @@ namespace mpmcd
 
 
     /**
+     * The area of the intersection of the simple counter-clockwise rings
+     * @p a and @p b for which boost::geometry::intersection() gave area zero
+     * although boost::geometry::intersects() says that they meet (as
+     * touching rings do, but also, without rescaling, two nearly identical
+     * rings, one with a vertex inserted within an ulp of the other's edge,
+     * for which the intersection can come out empty).
+     *
+     * The area is computed again as area(a) - area(a \\ b) by
+     * boost::geometry::difference(). If that is at most 2^-40 area(a)
+     * (rounding), it agrees with zero and zero is returned: the
+     * intersection's result stands. Otherwise the two routes contradict each
+     * other, and a third one decides: area(a) + area(b) - area(a ∪ b) by
+     * boost::geometry::union_(). The result is the median of the three
+     * (zero, the difference's and the union's), so that any one wrong route
+     * is outvoted. Deterministic: no perturbation, only Boost's algorithms on
+     * the same rings.
+     */
+    double
+    recheck_zero_intersection(const Ring &a, const Ring &b)
+    {
+      const double                           area_a = bg::area(a);
+      bg::model::multi_polygon<BoostPolygon> rest;
+      bg::difference(a, b, rest);
+      const double by_difference = area_a - bg::area(rest);
+      if (!(by_difference > std::ldexp(area_a, -40)))
+        return 0;
+      bg::model::multi_polygon<BoostPolygon> both;
+      bg::union_(a, b, both);
+      const double by_union = area_a + bg::area(b) - bg::area(both);
+      return std::max(0., std::min(by_difference, by_union));
+    }
+
+
+
+    /**
      * The smallest axis-parallel box [lo, hi] about the vertices of @p p
      * (not empty).
      */
@@ -391,7 +429,11 @@ namespace mpmcd
           {
             bg::model::multi_polygon<BoostPolygon> common;
             bg::intersection(la.ring, lb.ring, common);
-            sum += la.sign * lb.sign * bg::area(common);
+            double area = bg::area(common);
+            // Area zero is checked by other routes if the rings meet.
+            if (area == 0 && bg::intersects(la.ring, lb.ring))
+              area = recheck_zero_intersection(la.ring, lb.ring);
+            sum += la.sign * lb.sign * area;
           }
       sum = std::max(std::ldexp(sum, 2 * e), 0.);
       // Not above the smaller area, for polygons that do not cross

@@ -59,12 +59,21 @@ namespace mpmcd
    *
    * Accuracy: the rounding of the crossing points and of the area sum,
    * about 1e-16 times the square of the size of the region (measured: 1e-16
-   * to 1e-15 relative for lenses of 1000-gons). A known failure of
-   * Boost.Geometry 1.74 without rescaling: two nearly identical polygons,
-   * one with extra vertices within an ulp of the other's edges, can give 0
-   * (1 of the 3000 nearly degenerate pairs of tests/unit/overlap). Boost's
-   * rescaling (robustness on) avoids that but costs about 1e-11 relative
-   * everywhere.
+   * to 1e-15 relative for lenses of 1000-gons). Boost.Geometry 1.74
+   * without rescaling can miss the intersection of two nearly identical
+   * polygons, one with extra vertices within an ulp of the other's edges
+   * (an empty result; 1 of the 3000 nearly degenerate pairs of
+   * tests/unit/overlap), and its rescaling (robustness on) would cost about
+   * 1e-11 relative everywhere. Therefore, where the intersection of two
+   * loops has area zero but boost::geometry::intersects() says that they
+   * meet, the area is recomputed as area(L_i) - area(L_i \\ L_j) by
+   * boost::geometry::difference(); only if that exceeds rounding (2^-40
+   * area(L_i)), which contradicts the zero, does the union decide, as
+   * area(L_i) + area(L_j) - area(L_i ∪ L_j), and the median of the three
+   * is taken. A nonzero intersection is never recomputed, so all other
+   * results are Boost's intersection as they are; the cost of the check
+   * falls only on loops that touch or nearly do (one more difference, and
+   * rarely a union).
    *
    * Cost: a linear pass over the vertices of each polygon (area, bounding
    * box), a search for self-crossings among the pairs of edges whose x
