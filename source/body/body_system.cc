@@ -39,7 +39,7 @@ namespace mpmcd
   BodySystem<dim>::predict()
   {
     const double dt = clock.step_size();
-    // Constant acceleration over the step.
+    // The trapezoidal displacement with a zero end acceleration.
     for (auto &body : bodies)
       {
         BodyField<dim> &field = body.field;
@@ -57,14 +57,14 @@ namespace mpmcd
   void
   BodySystem<dim>::select_tangents_to_renew(const unsigned int k)
   {
-    const unsigned int nb               = bodies.size();
-    const unsigned int step             = clock.step();
-    const bool         tangent_constant = tangent_is_constant();
-    const std::string &update           = parameters.tangent_update;
+    const unsigned int  nb               = bodies.size();
+    const unsigned int  step             = clock.step();
+    const bool          tangent_constant = tangent_is_constant();
+    const TangentUpdate update           = parameters.solver.tangent_update;
     // A kept tangent whose mass term has drifted by more than 'Solver/
     // Tangent drift' of its diagonal anywhere is renewed. (The owners know
     // the diagonal: one exchange of the maxima.)
-    if (k == 1 && update == "when needed")
+    if (k == 1 && update == TangentUpdate::when_needed)
       {
         std::vector<double> drift(nb, 0.);
         for (unsigned int b = 0; b < nb; ++b)
@@ -75,16 +75,17 @@ namespace mpmcd
             drift[b] = mass_drift(b);
         Utilities::MPI::max(drift, mpi_communicator, drift);
         for (unsigned int b = 0; b < nb; ++b)
-          if (drift[b] > parameters.tangent_drift)
+          if (drift[b] > parameters.solver.tangent_drift)
             bodies[b].field.factorised = false;
       }
     if (k > 1)
       for (unsigned int b = 0; b < nb; ++b)
         if (!is_rigid(b) &&
-            ((update == "every iteration" && !tangent_constant) ||
-             (update == "when needed" && k == 3 &&
+            ((update == TangentUpdate::every_iteration && !tangent_constant) ||
+             (update == TangentUpdate::when_needed && k == 3 &&
               bodies[b].field.factorised_step != step) ||
-             (update == "when needed" && k >= 4 && !tangent_constant)))
+             (update == TangentUpdate::when_needed && k >= 4 &&
+              !tangent_constant)))
           bodies[b].field.factorised = false;
   }
 

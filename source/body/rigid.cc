@@ -55,7 +55,7 @@ namespace mpmcd
 
     // Per body: m, m x, m y, m (x^2 + y^2), with
     // 'Solver/Reproducible sums' in exact sums.
-    TermSum terms(4 * nb, parameters.reproducible_sums);
+    TermSum terms(4 * nb, parameters.solver.reproducible_sums);
     for (const auto &particle : particle_handler)
       {
         const auto         props = particle.get_properties();
@@ -83,11 +83,11 @@ namespace mpmcd
             sums[4 * b + 3] - state.mass * state.center.norm_square();
           // One point has no inertia of its own: that of its cell's square.
           if (state.inertia <= 0)
-            state.inertia =
-              state.mass * parameters.cell_size * parameters.cell_size / 6;
+            state.inertia = state.mass * parameters.grid.cell_size *
+                            parameters.grid.cell_size / 6;
           state.velocity         = parameters.bodies[b].velocity;
           state.angular_velocity = parameters.bodies[b].angular_velocity;
-          state.acceleration     = parameters.gravity_at(0);
+          state.acceleration     = parameters.physics.gravity_at(0);
         }
   }
 
@@ -207,7 +207,7 @@ namespace mpmcd
     BodyField<dim>            &field = bodies[b].field;
     const RigidBodyState<dim> &state = bodies[b].rigid_state;
     const Vector<double>       q     = rigid_from_nodes(b, field.displacement);
-    const Tensor<1, dim>       g     = parameters.gravity_at(time + dt);
+    const Tensor<1, dim>       g     = parameters.physics.gravity_at(time + dt);
 
     // The trapezoidal rule's end accelerations and the generalised residual.
     Vector<double> R(3);

@@ -12,7 +12,7 @@ namespace mpmcd
   BodySystem<dim>::seed()
   {
     using P        = PointProperty<dim>;
-    const double h = parameters.cell_size;
+    const double h = parameters.grid.cell_size;
 
     std::vector<Point<dim>>          positions;
     std::vector<std::vector<double>> properties;
@@ -54,16 +54,16 @@ namespace mpmcd
                                                seed.location[0] - center[0]);
                 // The initial acceleration of the stress-free state, so that
                 // the trapezoidal rule starts consistently.
-                prop[P::acceleration + d] = parameters.gravity_at(0)[d];
+                prop[P::acceleration + d] = parameters.physics.gravity_at(0)[d];
                 prop[P::deformation_gradient + d * dim + d] = 1;
               }
             positions.push_back(seed.location);
             properties.push_back(prop);
           }
         bodies[b].outline.reinit(
-          shape->outline(parameters.outline_spacing * h));
-        if (parameters.outline_motion == "points" && !body.rigid &&
-            !seeds.empty())
+          shape->outline(parameters.contact.outline_spacing * h));
+        if (parameters.contact.outline_motion == OutlineMotion::points &&
+            !body.rigid && !seeds.empty())
           {
             // Every rank has every seed: the nearest one needs no
             // communication. The ids are the indices in 'positions'.

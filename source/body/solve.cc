@@ -46,7 +46,7 @@ namespace mpmcd
     else
       {
         ReductionControl control(
-          10000, 1e-300, parameters.linear_tolerance, false, false);
+          10000, 1e-300, parameters.solver.linear_tolerance, false, false);
         SolverCG<Vector<double>> cg(control);
         cg.solve(*field.matrix, x, f, *field.amg);
       }

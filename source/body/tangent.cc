@@ -56,7 +56,7 @@ namespace mpmcd
                       "). Reduce 'Time/Time step' or refine 'Grid/"
                       "Cell size'."));
         c.step_stress = parameters.bodies[c.body].material->step_stress(state);
-        if (parameters.reproducible_sums)
+        if (parameters.solver.reproducible_sums)
           {
             double gradient = 0;
             for (unsigned int v = 0; v < c.n_nodes; ++v)
@@ -66,11 +66,11 @@ namespace mpmcd
                        props[P::volume] * c.step_stress.norm() * gradient);
           }
       }
-    if (parameters.reproducible_sums)
+    if (parameters.solver.reproducible_sums)
       largest = Utilities::MPI::max(largest, mpi_communicator);
 
     ExactSum sum;
-    sum.reinit(offset[n], largest, parameters.reproducible_sums);
+    sum.reinit(offset[n], largest, parameters.solver.reproducible_sums);
     for (const auto &particle : particle_handler)
       {
         const PointCache<dim> &c = cache[particle.get_local_index()];
@@ -116,10 +116,11 @@ namespace mpmcd
   unsigned int
   BodySystem<dim>::assemble_and_factorise()
   {
-    const double       dt    = clock.step_size();
-    const unsigned int step  = clock.step();
-    using P                  = PointProperty<dim>;
-    const unsigned int reach = parameters.shape_functions == "gimp" ? 2 : 1;
+    const double       dt   = clock.step_size();
+    const unsigned int step = clock.step();
+    using P                 = PointProperty<dim>;
+    const unsigned int reach =
+      parameters.grid.shape_functions == ShapeFunctions::gimp ? 2 : 1;
     const unsigned int rank =
       Utilities::MPI::this_mpi_process(mpi_communicator);
 
@@ -153,7 +154,7 @@ namespace mpmcd
         field.matrix = std::make_unique<SparseMatrix<double>>(*field.sparsity);
       }
 
-    if (parameters.reproducible_sums)
+    if (parameters.solver.reproducible_sums)
       assemble_tangents_exactly();
     else
       assemble_tangents();
@@ -170,7 +171,7 @@ namespace mpmcd
           continue;
         for (unsigned int i = 0; i < field.dofs.n_dofs(); ++i)
           field.matrix->add(i, i, Newmark::mass_factor(dt) * field.mass[i]);
-        if (parameters.tangent_update == "when needed")
+        if (parameters.solver.tangent_update == TangentUpdate::when_needed)
           {
             field.factorised_mass = field.mass;
             field.factorised_diagonal.reinit(field.mass.size());
@@ -180,7 +181,7 @@ namespace mpmcd
 
         if (field.dofs.n_dofs() == 0)
           ;
-        else if (parameters.linear_solver != "cg-amg")
+        else if (parameters.solver.linear_solver != LinearSolver::cg_amg)
           {
             // A band Cholesky for a symmetric positive definite tangent
             // while its cost n kd^2 stays below about a second; sparse LU
@@ -189,7 +190,7 @@ namespace mpmcd
             // factorisation, 18x in the contact compliance's solves.)
             const double n  = field.dofs.n_dofs();
             const double kd = BandCholesky::half_bandwidth(*field.matrix);
-            if (parameters.linear_solver == "direct" &&
+            if (parameters.solver.linear_solver == LinearSolver::direct &&
                 n * (kd + 1) * (kd + 1) <= 2e9)
               {
                 field.band = std::make_unique<BandCholesky>();

@@ -15,7 +15,7 @@ namespace mpmcd
   double
   BodySystem<dim>::point_half_width(const unsigned int b) const
   {
-    return parameters.shape_functions == "gimp" ?
+    return parameters.grid.shape_functions == ShapeFunctions::gimp ?
              grid.cell_size() /
                (2. * parameters.bodies[b].points_per_direction) :
              0.;
@@ -91,7 +91,8 @@ namespace mpmcd
     // 'Tangent update = when needed': a body that covers the same nodes
     // with the same time step keeps its factorisation (and its owner).
     const bool may_keep =
-      parameters.tangent_update == "when needed" && !renew_tangents;
+      parameters.solver.tangent_update == TangentUpdate::when_needed &&
+      !renew_tangents;
     renew_tangents = false;
     std::vector<bool> kept(n, false);
     for (unsigned int b = 0; b < n; ++b)
@@ -203,7 +204,7 @@ namespace mpmcd
     // fields do not depend on how the points are split over the ranks.
     // Their bounds, the largest terms over all ranks: m, m |v_d|, m |a_d|
     // and m |grad_d N|.
-    const bool            exact   = parameters.reproducible_sums;
+    const bool            exact   = parameters.solver.reproducible_sums;
     std::array<double, 4> largest = {{0., 0., 0., 0.}};
     if (exact)
       {
@@ -271,7 +272,7 @@ namespace mpmcd
 
     // The body force at the end of the step, where the residual is taken.
     // (None without gravity: external_force was zeroed with its size.)
-    const Tensor<1, dim> gravity     = parameters.gravity_at(time + dt);
+    const Tensor<1, dim> gravity     = parameters.physics.gravity_at(time + dt);
     const bool           has_gravity = gravity.norm_square() > 0;
     for (unsigned int b = 0; b < n; ++b)
       {
@@ -335,6 +336,16 @@ namespace mpmcd
   void
   BodySystem<dim>::transfer_to_points()
   {
+    // The outline markers that move with the nodes move by the converged
+    // step's compute_marker_moves() (which the Newton solve calls for its
+    // check; computed here if it was not).
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      if (!is_rigid(b) && !bodies[b].outline.has_anchors() &&
+          bodies[b].marker_moves.size() != bodies[b].outline.n_markers())
+        {
+          compute_marker_moves();
+          break;
+        }
     const double       dt   = clock.step_size();
     const double       time = clock.time();
     const unsigned int step = clock.step();
@@ -438,7 +449,8 @@ namespace mpmcd
         AssertDimension(bodies[b].marker_moves.size(), markers.size());
         for (unsigned int i = 0; i < markers.size(); ++i)
           markers[i] += bodies[b].marker_moves[i];
-        bodies[b].outline.refine(2 * parameters.outline_spacing * h);
+        bodies[b].outline.refine(2 * parameters.contact.outline_spacing * h);
+        bodies[b].marker_moves.clear();
       }
 
     // Keep the end-of-step nodal velocity for the output.
@@ -520,7 +532,7 @@ namespace mpmcd
             anchor(outline.anchors()[i], x, F);
             outline.markers()[i] = x + F * outline.offsets()[i];
           }
-        outline.refine(2 * parameters.outline_spacing * h);
+        outline.refine(2 * parameters.contact.outline_spacing * h);
         // Inserted markers: their offset in the anchor's initial frame.
         for (unsigned int i = 0; i < outline.n_markers(); ++i)
           if (!std::isfinite(outline.offsets()[i][0]))

@@ -20,8 +20,9 @@ namespace mpmcd
                          ContactSet<dim>       &contacts,
                          const double           dt) const
   {
-    const unsigned int n   = contacts.n_contacts();
-    const bool         all = parameters.contact_compliance == "all candidates";
+    const unsigned int n = contacts.n_contacts();
+    const bool         all =
+      parameters.contact.compliance == ComplianceColumns::all_candidates;
     if (all)
       assemble_all(bodies, contacts, dt);
     else
@@ -198,13 +199,13 @@ namespace mpmcd
                          const double           dt,
                          TimerOutput           &timer) const
   {
-    if (parameters.contact_compliance == "all candidates")
+    if (parameters.contact.compliance == ComplianceColumns::all_candidates)
       {
         TimerOutput::Scope t(timer, "solve_contacts");
         return solve_contacts(contacts.problem(),
                               contacts.forces(),
-                              parameters.contact_tolerance,
-                              parameters.max_contact_sweeps);
+                              parameters.contact.tolerance,
+                              parameters.contact.max_sweeps);
       }
 
     const unsigned int        n       = contacts.n_contacts();
@@ -228,8 +229,8 @@ namespace mpmcd
         const ContactSolverResult result =
           solve_contacts(problem,
                          contacts.forces(),
-                         parameters.contact_tolerance,
-                         parameters.max_contact_sweeps);
+                         parameters.contact.tolerance,
+                         parameters.contact.max_sweeps);
         total.sweeps += result.sweeps;
         total.converged = result.converged;
         total.change    = result.change;

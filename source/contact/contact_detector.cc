@@ -33,7 +33,7 @@ namespace mpmcd
         searches.emplace_back(bodies.body(b).outline, grid.cell_size());
     for (unsigned int b = 0; b < nb; ++b)
       for (unsigned int w = 0; w < walls.n_walls(); ++w)
-        if (parameters.wall_contacts == "outline")
+        if (parameters.contact.wall_contacts == WallContacts::outline)
           find_wall_outline_contacts(bodies, walls, b, w, contacts);
         else
           find_wall_contacts(bodies, walls, b, w, contacts);
@@ -154,7 +154,7 @@ namespace mpmcd
     // velocity is interpolated linearly between the crossings': the curved
     // outline does not sag between grid lines, and where it does not touch
     // in between, the extra points are redundant.
-    const unsigned int        per_cell = parameters.wall_points_per_cell;
+    const unsigned int per_cell = parameters.contact.wall_points_per_cell;
     std::vector<unsigned int> near;
     for (unsigned int l = 0; l < crossing.size(); ++l)
       for (unsigned int q = 0; q < per_cell; ++q)
@@ -176,7 +176,8 @@ namespace mpmcd
 
           searches[b].segments_near(x, 2 * h, near);
           const double gap = searches[b].nearest_crossing(x, n, near, 2 * h);
-          if (!std::isfinite(gap) || gap > parameters.activation_distance * h)
+          if (!std::isfinite(gap) ||
+              gap > parameters.contact.activation_distance * h)
             continue;
 
           contact.set(b,
@@ -221,7 +222,7 @@ namespace mpmcd
     for (unsigned int i = 0; i < markers.size(); ++i)
       {
         const double gap = (markers[i] - plane) * n;
-        if (gap > parameters.activation_distance * h)
+        if (gap > parameters.contact.activation_distance * h)
           continue;
         const NodeIndex cell =
           grid.cell_index(grid.cell_coordinates(markers[i]));
@@ -272,10 +273,10 @@ namespace mpmcd
     // OutlineSearch::nearest_crossing()).
     const auto        &search     = searches;
     const double       radius     = 2 * h;
-    const double       half_width = parameters.gap_patch * h;
+    const double       half_width = parameters.contact.gap_patch * h;
     const double       sure       = radius - half_width;
-    const unsigned int n_side =
-      static_cast<unsigned int>(std::ceil(parameters.gap_patch / 0.25 - 1e-9));
+    const unsigned int n_side     = static_cast<unsigned int>(
+      std::ceil(parameters.contact.gap_patch / 0.25 - 1e-9));
     std::vector<unsigned int> near_a, near_b;
 
     // The unit outward normal of body b at compact node k, or zero.
@@ -327,16 +328,15 @@ namespace mpmcd
               // Over the node's patch: the smallest gap on lines a quarter
               // of a cell apart up to +- 'Gap patch' cells along the
               // tangent.
-              if (parameters.gap_patch > 0)
+              if (parameters.contact.gap_patch > 0)
                 {
-                  const Tensor<1, dim> tangent =
-                    ContactFrame<dim>::tangent(n);
+                  const Tensor<1, dim> tangent = ContactFrame<dim>::tangent(n);
                   for (unsigned int k = 1; k <= n_side; ++k)
                     for (const double side : {-1., 1.})
                       {
-                        const Point<dim> y = x + side * k *
-                                                   parameters.gap_patch /
-                                                   n_side * h * tangent;
+                        const Point<dim> y =
+                          x + side * k * parameters.contact.gap_patch / n_side *
+                                h * tangent;
                         const double s_a =
                           search[a].nearest_crossing(y, n, near_a, sure);
                         const double s_b =
@@ -345,7 +345,7 @@ namespace mpmcd
                           gap = std::min(gap, s_a - s_b);
                       }
                 }
-              if (gap > parameters.activation_distance * h)
+              if (gap > parameters.contact.activation_distance * h)
                 continue;
 
               ContactPoint<dim> contact;
@@ -355,7 +355,7 @@ namespace mpmcd
                           x,
                           n,
                           gap,
-                          parameters.body_friction,
+                          parameters.contact.body_friction,
                           std::make_tuple(a, b, node));
               contact.nodes_a.emplace_back(k_a, 1.);
               contact.nodes_b.emplace_back(k_b, 1.);

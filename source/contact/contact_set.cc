@@ -17,15 +17,15 @@ namespace mpmcd
                          const double          mu,
                          const Key            &k)
   {
-    body_a     = a;
-    body_b     = b;
-    wall       = w;
-    location   = x;
-    normal     = n;
-    tangent    = ContactFrame<dim>::tangent(n);
-    gap        = g;
-    friction   = mu;
-    key        = k;
+    body_a   = a;
+    body_b   = b;
+    wall     = w;
+    location = x;
+    normal   = n;
+    tangent  = ContactFrame<dim>::tangent(n);
+    gap      = g;
+    friction = mu;
+    key      = k;
   }
 
 
@@ -147,9 +147,12 @@ namespace mpmcd
                               const unsigned int r) const
   {
     const ContactPoint<dim> &contact = contacts[c];
-    const bool               on_a    = contact.body_a == b;
-    const Tensor<1, dim>    &d       = contact.direction(r);
-    SparseNodal              entries;
+    Assert(contact.body_a == b || contact.body_b == b,
+           ExcMessage("Body " + std::to_string(b) +
+                      " is not a body of contact " + std::to_string(c) + "."));
+    const bool            on_a = contact.body_a == b;
+    const Tensor<1, dim> &d    = contact.direction(r);
+    SparseNodal           entries;
     for (const auto &[k, w] : on_a ? contact.nodes_a : contact.nodes_b)
       for (unsigned int e = 0; e < dim; ++e)
         entries.emplace_back(k * dim + e, (on_a ? w : -w) * d[e]);
@@ -171,13 +174,13 @@ namespace mpmcd
       {
         // An overlap (g < 0) is pushed apart by at most V dt in the step
         // with 'Overlap recovery speed' V > 0.
-        const double V = parameters.overlap_recovery_speed;
+        const double V = parameters.contact.overlap_recovery_speed;
         const double g =
           V > 0 ? std::max(contacts[c].gap, -V * dt) : contacts[c].gap;
         double bound;
-        if (parameters.gap_rule == "clipped")
+        if (parameters.contact.gap_rule == GapRule::clipped)
           bound = -std::max(g, 0.) / dt;
-        else if (parameters.gap_rule == "full")
+        else if (parameters.contact.gap_rule == GapRule::full)
           bound = -g / dt;
         else
           bound = -2 * g / dt - v_start[2 * c];

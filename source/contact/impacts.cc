@@ -15,6 +15,7 @@ namespace mpmcd
   {
     const unsigned int nb = bodies.n_bodies();
     const unsigned int n  = contacts.n_contacts();
+    contacts.impulses().reinit(2 * n);
 
     // Contacts whose start velocity would close more than the gap within the
     // step, with zero end velocity: under the displacement rule they would
@@ -46,8 +47,8 @@ namespace mpmcd
     const ContactSolverResult result =
       solve_contacts(impact,
                      contacts.impulses(),
-                     parameters.contact_tolerance,
-                     std::min(parameters.max_contact_sweeps, 1000u));
+                     parameters.contact.tolerance,
+                     std::min(parameters.contact.max_sweeps, 1000u));
     contacts.n_sweeps += result.sweeps;
 
     bodies.apply_impulses(contacts, contacts.impulses());

@@ -11,10 +11,10 @@ namespace mpmcd
   {
     for (const auto &wall : parameters.walls)
       states.push_back({wall.point,
-                        wall.control == "stress" ?
+                        wall.control == WallControl::stress ?
                           wall.max_speed * wall.normal :
                           wall.velocity});
-    initial_height = parameters.box_walls.empty() ? 0. : box_height();
+    initial_height = parameters.box.walls.empty() ? 0. : box_height();
   }
 
 
@@ -87,7 +87,7 @@ namespace mpmcd
       {
         WallState<dim>            &state = states[w];
         const WallParameters<dim> &wall  = parameters.walls[w];
-        if (wall.control != "stress")
+        if (wall.control != WallControl::stress)
           {
             // Not accumulated step by step: the position stays exact.
             state.point = wall.point + time * wall.velocity;
@@ -112,9 +112,9 @@ namespace mpmcd
   double
   Walls<dim>::box_width() const
   {
-    Assert(parameters.box_walls.size() == 4, ExcInternalError());
-    const unsigned int left  = parameters.box_walls[0];
-    const unsigned int right = parameters.box_walls[1];
+    Assert(parameters.box.walls.size() == 4, ExcInternalError());
+    const unsigned int left  = parameters.box.walls[0];
+    const unsigned int right = parameters.box.walls[1];
     return (states[right].point - states[left].point) *
            parameters.walls[left].normal;
   }
@@ -125,9 +125,9 @@ namespace mpmcd
   double
   Walls<dim>::box_height() const
   {
-    Assert(parameters.box_walls.size() == 4, ExcInternalError());
-    const unsigned int bottom = parameters.box_walls[2];
-    const unsigned int top    = parameters.box_walls[3];
+    Assert(parameters.box.walls.size() == 4, ExcInternalError());
+    const unsigned int bottom = parameters.box.walls[2];
+    const unsigned int top    = parameters.box.walls[3];
     return (states[top].point - states[bottom].point) *
            parameters.walls[bottom].normal;
   }

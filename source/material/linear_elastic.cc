@@ -1,5 +1,5 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/material/linear_elastic.h>
-#include <mpmcd/scene/parameters.h>
 
 #include <deal.II/base/exceptions.h>
 

@@ -28,11 +28,11 @@ namespace mpmcd
                                    const ContactSet<dim>     &contacts)
   {
     using P                = PointProperty<dim>;
-    const std::string &dir = parameters.output_directory;
+    const std::string &dir = parameters.output.directory;
 
-    const bool hdf5 = parameters.output_format == "hdf5";
+    const bool hdf5 = parameters.output.format == OutputFormat::hdf5;
 
-    if (parameters.output_fields.count("particles") > 0)
+    if (parameters.output.fields.count("particles") > 0)
       {
         // deal.II 9.4's HDF5 writer keeps at most three components of a field,
         // so there the stress goes out as its dim*dim components stress_xx,
@@ -90,7 +90,7 @@ namespace mpmcd
             points.write(dir, "particles", output_index, mpi_communicator));
       }
 
-    if (parameters.output_fields.count("grid") > 0)
+    if (parameters.output.fields.count("grid") > 0)
       {
         // The nodes of each body's own mesh; each rank writes the nodes whose
         // dofs it owns.
@@ -154,7 +154,7 @@ namespace mpmcd
             nodes.write(dir, "grid", output_index, mpi_communicator));
       }
 
-    if (parameters.output_fields.count("contacts") > 0)
+    if (parameters.output.fields.count("contacts") > 0)
       {
         // The contact points of the step (the same on every rank; rank 0
         // writes them): forces, gap and status (0 open, 1 sticking, 2 sliding).
@@ -214,7 +214,7 @@ namespace mpmcd
                                                             mpi_communicator));
       }
 
-    const auto &selected = parameters.output_fields;
+    const auto &selected = parameters.output.fields;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         if (selected.count("outlines") > 0)
@@ -256,7 +256,7 @@ namespace mpmcd
     // Per body: m, m x, m y, V, and the moments m x^2, m x y, m y^2.
     // With 'Solver/Reproducible sums', exact sums.
     constexpr unsigned int per = 7;
-    TermSum                terms(nb * per, parameters.reproducible_sums);
+    TermSum                terms(nb * per, parameters.solver.reproducible_sums);
     for (const auto &particle : bodies.get_particle_handler())
       {
         const auto         props = particle.get_properties();
@@ -279,7 +279,7 @@ namespace mpmcd
 
     const auto         touching = touching_bodies(bodies, contacts);
     std::ostringstream name;
-    name << parameters.output_directory << "/bodies-" << std::setw(5)
+    name << parameters.output.directory << "/bodies-" << std::setw(5)
          << std::setfill('0') << output_index << ".csv";
     std::ofstream out(name.str());
     out << "# time = " << std::setprecision(12) << clock.time() << "\n"
@@ -368,14 +368,14 @@ namespace mpmcd
     std::ostringstream comment;
     comment << "mpmcd packing: " << disks.size()
             << " disks at t = " << clock.time() << " s, step " << clock.step();
-    if (!parameters.box_walls.empty())
+    if (!parameters.box.walls.empty())
       comment << "\nbox width " << std::setprecision(12) << walls.box_width()
               << " m, height " << walls.box_height() << " m";
     comment << "\nradii reduced by at most " << std::setprecision(3)
             << largest_cut << " m so that no two disks and no disk and wall "
             << "overlap";
-    write_packing(parameters.output_directory + "/" +
-                    parameters.packing_output_file,
+    write_packing(parameters.output.directory + "/" +
+                    parameters.packing.output_file,
                   disks,
                   comment.str());
   }

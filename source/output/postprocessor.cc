@@ -67,7 +67,7 @@ namespace mpmcd
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         const std::string filename =
-          parameters.output_directory + "/statistics.csv";
+          parameters.output.directory + "/statistics.csv";
         std::ofstream out(filename);
         statistics.write_header(out);
         for (unsigned int r = 0; r < statistics.n_rows(); ++r)
@@ -96,8 +96,8 @@ namespace mpmcd
     // angular velocity. Minima: the points' distance to each wall.
     // With 'Solver/Reproducible sums' they are exact, the same on any
     // number of ranks (the spin is a small difference of large moments).
-    const unsigned int  per = 1 + 2 * dim + 3;
-    TermSum             terms(3 + nb * per, parameters.reproducible_sums);
+    const unsigned int per = 1 + 2 * dim + 3;
+    TermSum            terms(3 + nb * per, parameters.solver.reproducible_sums);
     std::vector<double> minima(nw, std::numeric_limits<double>::max());
     for (const auto &particle : bodies.get_particle_handler())
       {
@@ -185,10 +185,10 @@ namespace mpmcd
     statistics.add_value("strain_energy", sums[1]);
 
     statistics.add_value("solid_volume", sums[2]);
-    if (!parameters.box_walls.empty())
+    if (!parameters.box.walls.empty())
       {
         const double width = walls.box_width(), height = walls.box_height();
-        const unsigned int top = parameters.box_walls[3];
+        const unsigned int top = parameters.box.walls[3];
         statistics.add_value("box_height", height);
         statistics.add_value("vertical_strain",
                              std::log(walls.initial_box_height() / height));
@@ -219,7 +219,7 @@ namespace mpmcd
         statistics.add_value(prefix + "fx", force[0]);
         statistics.add_value(prefix + "fy", force[1]);
         statistics.add_value(prefix + "position",
-                             wall.control == "stress" ?
+                             wall.control == WallControl::stress ?
                                (walls.state(w).point - wall.point) *
                                  wall.normal :
                                (wall.velocity * wall.normal) * clock.time());
@@ -267,7 +267,7 @@ namespace mpmcd
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         const std::string filename =
-          parameters.output_directory + "/statistics.csv";
+          parameters.output.directory + "/statistics.csv";
         std::ofstream out(filename,
                           statistics.n_rows() == 1 ? std::ios::trunc :
                                                      std::ios::app);
@@ -302,8 +302,8 @@ namespace mpmcd
         // force on it, the step's own contact force (an impulse over the
         // step, not a value at an instant), along its displacement.
         double work = 0.5 *
-                      (parameters.gravity_at(e.time) +
-                       parameters.gravity_at(clock.time())) *
+                      (parameters.physics.gravity_at(e.time) +
+                       parameters.physics.gravity_at(clock.time())) *
                       (mass_moment - e.mass_moment);
         for (unsigned int w = 0; w < nw; ++w)
           work -= walls.force(w, contacts, clock.step_size()) *
@@ -330,8 +330,8 @@ namespace mpmcd
                                            const double       energy) const
   {
     const EnergyBalance &e = energy_balance;
-    AssertThrow(parameters.energy_growth_limit == 0 || clock.step() == 0 ||
-                  !(e.relative_excess > parameters.energy_growth_limit),
+    AssertThrow(parameters.time.energy_growth_limit == 0 || clock.step() == 0 ||
+                  !(e.relative_excess > parameters.time.energy_growth_limit),
                 ExcMessage(
                   "Numerical failure in step " + std::to_string(clock.step()) +
                   " (t = " + format_number(clock.time()) +
@@ -343,7 +343,7 @@ namespace mpmcd
                   format_number(100 * e.relative_excess) +
                   "% of the energy exchanged, more than 'Time/Energy growth "
                   "limit' = " +
-                  format_number(parameters.energy_growth_limit) +
+                  format_number(parameters.time.energy_growth_limit) +
                   ": the time step is too long for what happens in it (an "
                   "impact within one step). Reduce 'Time/Time step' (or "
                   "'Time/Maximum time step' of an adaptive run)."));
@@ -358,7 +358,7 @@ namespace mpmcd
                                       const ContactSet<dim> &contacts,
                                       const StepCounters    &counters)
   {
-    if (!parameters.progress)
+    if (!parameters.output.progress)
       return;
     const auto now = std::chrono::steady_clock::now();
     if (!final &&
@@ -368,8 +368,8 @@ namespace mpmcd
     const double elapsed =
       std::chrono::duration<double>(now - start_wall_time).count();
     const double fraction =
-      parameters.end_time > 0 ?
-        std::min(1.0, clock.time() / parameters.end_time) :
+      parameters.time.end_time > 0 ?
+        std::min(1.0, clock.time() / parameters.time.end_time) :
         1;
     const double remaining =
       fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;

@@ -19,10 +19,10 @@ namespace mpmcd
   bool
   Simulator<dim>::checkpoint_due() const
   {
-    if (parameters.checkpoint_interval > 0 &&
-        clock.step() % parameters.checkpoint_interval == 0)
+    if (parameters.checkpoint.interval > 0 &&
+        clock.step() % parameters.checkpoint.interval == 0)
       return true;
-    if (parameters.checkpoint_wall_time_interval > 0)
+    if (parameters.checkpoint.wall_time_interval > 0)
       {
         // Rank 0's clock decides, so that every rank agrees.
         const double elapsed =
@@ -32,7 +32,7 @@ namespace mpmcd
                                       last_checkpoint_time)
                                       .count(),
                                     0);
-        return elapsed >= parameters.checkpoint_wall_time_interval;
+        return elapsed >= parameters.checkpoint.wall_time_interval;
       }
     return false;
   }
@@ -140,7 +140,7 @@ namespace mpmcd
         try
           {
             write_checkpoint_file(checkpoint_filename(
-                                    parameters.output_directory),
+                                    parameters.output.directory),
                                   buffer.str(),
                                   checkpoint_interruption);
           }
@@ -153,10 +153,10 @@ namespace mpmcd
     AssertThrow(failure.empty(), ExcMessage(failure));
     last_checkpoint_time = std::chrono::steady_clock::now();
     last_checkpoint_step = clock.step();
-    if (parameters.progress)
+    if (parameters.output.progress)
       pcout << "Checkpoint written at step " << clock.step()
             << " (t = " << format_number(clock.time())
-            << " s): " << checkpoint_filename(parameters.output_directory)
+            << " s): " << checkpoint_filename(parameters.output.directory)
             << std::endl;
   }
 

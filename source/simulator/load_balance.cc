@@ -14,7 +14,7 @@ namespace mpmcd
       return 1;
     const double mine =
       grid.get_triangulation().n_locally_owned_active_cells() +
-      double(parameters.point_weight) *
+      double(parameters.load_balance.point_weight) *
         bodies.get_particle_handler().n_locally_owned_particles();
     const double largest = Utilities::MPI::max(mine, mpi_communicator);
     const double total   = Utilities::MPI::sum(mine, mpi_communicator);
@@ -36,11 +36,11 @@ namespace mpmcd
   void
   Simulator<dim>::balance_load(const bool initial)
   {
-    if (parameters.imbalance_threshold == 0 ||
+    if (parameters.load_balance.imbalance_threshold == 0 ||
         Utilities::MPI::n_mpi_processes(mpi_communicator) == 1)
       return;
     const double before = load_imbalance();
-    if (!initial && before <= parameters.imbalance_threshold)
+    if (!initial && before <= parameters.load_balance.imbalance_threshold)
       return;
 
     // Every cell's weight, each filled in by its owner.
@@ -48,7 +48,7 @@ namespace mpmcd
     for (const auto &cell : grid.get_triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
         weights[grid.cell_index(grid.cell_coordinates(cell->center()))] =
-          1 + parameters.point_weight *
+          1 + parameters.load_balance.point_weight *
                 bodies.get_particle_handler().n_particles_in_cell(cell);
     partition_weights.resize(weights.size());
     Utilities::MPI::sum(ArrayView<const unsigned int>(weights.data(),
@@ -57,7 +57,7 @@ namespace mpmcd
                         ArrayView<unsigned int>(partition_weights.data(),
                                                 partition_weights.size()));
     repartition();
-    if (parameters.progress && !initial)
+    if (parameters.output.progress && !initial)
       pcout << "Step " << clock.step()
             << " (t = " << format_number(clock.time())
             << " s): grid repartitioned, imbalance " << format_number(before)

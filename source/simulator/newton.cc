@@ -29,12 +29,12 @@ namespace mpmcd
     contacts.warm_start();
 
     counters.newton_halvings = 0;
-    monitor.reset(parameters.displacement_tolerance,
-                  parameters.energy_tolerance);
+    monitor.reset(parameters.solver.displacement_tolerance,
+                  parameters.solver.energy_tolerance);
     std::vector<Vector<double>> free_increment(nb), increment(nb);
     bool                        converged                    = false;
     unsigned int                n_unconverged_contact_solves = 0;
-    for (unsigned int k = 1; k <= parameters.max_newton_iterations; ++k)
+    for (unsigned int k = 1; k <= parameters.solver.max_newton_iterations; ++k)
       {
         // A full Newton increment of a finite-strain body can invert a
         // point far from the solution; then it is halved (a backtracking
@@ -140,22 +140,23 @@ namespace mpmcd
 
     const unsigned int step = clock.step();
     const double       time = clock.time();
-    AssertThrow(
-      converged,
-      ExcStepFailure(
-        "Newton's method did not converge in step " + std::to_string(step + 1) +
-          " (t = " + format_number(time) + " s to " + format_number(time + dt) +
-          " s) within " + std::to_string(parameters.max_newton_iterations) +
-          " iterations ('Solver/Max Newton iterations'). Residual "
-          "history:\n" +
-          monitor.history() +
-          "Reduce 'Time/Time step', loosen 'Solver/Displacement "
-          "tolerance' or 'Solver/Energy tolerance', or allow more "
-          "iterations.",
-        "Newton's method did not converge in step " + std::to_string(step + 1) +
-          " (t = " + format_number(time) + " s to " + format_number(time + dt) +
-          " s) within " + std::to_string(parameters.max_newton_iterations) +
-          " iterations ('Solver/Max Newton iterations')."));
+    AssertThrow(converged,
+                ExcStepFailure(
+                  "Newton's method did not converge in step " +
+                    std::to_string(step + 1) + " (t = " + format_number(time) +
+                    " s to " + format_number(time + dt) + " s) within " +
+                    std::to_string(parameters.solver.max_newton_iterations) +
+                    " iterations ('Solver/Max Newton iterations'). Residual "
+                    "history:\n" +
+                    monitor.history() +
+                    "Reduce 'Time/Time step', loosen 'Solver/Displacement "
+                    "tolerance' or 'Solver/Energy tolerance', or allow more "
+                    "iterations.",
+                  "Newton's method did not converge in step " +
+                    std::to_string(step + 1) + " (t = " + format_number(time) +
+                    " s to " + format_number(time + dt) + " s) within " +
+                    std::to_string(parameters.solver.max_newton_iterations) +
+                    " iterations ('Solver/Max Newton iterations')."));
 
     AssertThrow(tangent_constant || bodies.smallest_step_jacobian() > 0,
                 clock.failure(0,

@@ -10,31 +10,6 @@
 
 namespace mpmcd
 {
-  namespace
-  {
-    /**
-     * The settings of the clock from the parameters of the scene.
-     */
-    template <int dim>
-    TimeStepper::Settings
-    clock_settings(const Parameters<dim> &parameters)
-    {
-      TimeStepper::Settings settings;
-      settings.end_time               = parameters.end_time;
-      settings.time_step              = parameters.time_step;
-      settings.adaptive               = parameters.adaptive_time_step;
-      settings.minimum_time_step      = parameters.minimum_time_step;
-      settings.maximum_time_step      = parameters.maximum_time_step;
-      settings.growth                 = parameters.time_step_growth;
-      settings.cut                    = parameters.time_step_cut;
-      settings.easy_newton_iterations = parameters.easy_newton_iterations;
-      settings.max_halvings           = parameters.max_step_halvings;
-      return settings;
-    }
-  } // namespace
-
-
-
   template <int dim>
   Simulator<dim>::Simulator(const Parameters<dim>  &parameters,
                             const ParameterHandler &prm,
@@ -45,12 +20,12 @@ namespace mpmcd
     , pcout(std::cout, Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
     , timer_stream(std::cout,
                    Utilities::MPI::this_mpi_process(mpi_communicator) == 0 &&
-                     parameters.timer_summary)
+                     parameters.output.timer_summary)
     , grid(mpi_communicator,
-           parameters.grid_lower,
-           parameters.grid_upper,
-           parameters.cell_size)
-    , clock(clock_settings(parameters))
+           parameters.grid.lower,
+           parameters.grid.upper,
+           parameters.grid.cell_size)
+    , clock(TimeStepper::Settings::from(parameters.time))
     , bodies(parameters, grid, clock, mpi_communicator)
     , walls(parameters)
     , detector(parameters, grid)
@@ -85,7 +60,7 @@ namespace mpmcd
   void
   Simulator<dim>::validate_scene() const
   {
-    const double h = parameters.cell_size;
+    const double h = parameters.grid.cell_size;
     for (unsigned int b = 0; b < parameters.bodies.size(); ++b)
       {
         const auto       &body    = parameters.bodies[b];
@@ -131,7 +106,7 @@ namespace mpmcd
   void
   Simulator<dim>::prepare_output()
   {
-    const std::string &dir = parameters.output_directory;
+    const std::string &dir = parameters.output.directory;
     bool               ok  = true;
     std::string        why;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
@@ -167,7 +142,7 @@ namespace mpmcd
   void
   Simulator<dim>::run()
   {
-    run_steps(parameters.adaptive_time_step ?
+    run_steps(parameters.time.adaptive ?
                 std::numeric_limits<unsigned int>::max() :
                 clock.n_fixed_steps_left());
   }
@@ -187,7 +162,7 @@ namespace mpmcd
         bodies.transfer_to_grid();
         postprocessor.record_statistics(
           clock, bodies, contacts, walls, counters);
-        if (parameters.output_interval > 0)
+        if (parameters.output.interval > 0)
           postprocessor.write_fields(clock, grid, bodies, contacts);
       }
 
@@ -198,42 +173,42 @@ namespace mpmcd
     while (clock.step() < last_step)
       {
         clock.begin_step();
-        if (parameters.adaptive_time_step)
+        if (parameters.time.adaptive)
           {
             if (clock.at_end())
               break;
             advance_adaptive();
           }
         else
-          advance(parameters.time_step, 0);
+          advance(parameters.time.time_step, 0);
         clock.end_step();
         record_output();
         postprocessor.report_progress(clock.step() == last_step ||
-                                        (parameters.adaptive_time_step &&
+                                        (parameters.time.adaptive &&
                                          clock.at_end()),
                                       clock,
                                       contacts,
                                       counters);
         // Before the checkpoint, so that it holds the partition's weights.
-        if (clock.step() % parameters.load_balance_interval == 0)
+        if (clock.step() % parameters.load_balance.interval == 0)
           balance_load(false);
         if (checkpoint_due())
           write_checkpoint();
       }
     // A run that writes checkpoints ends with one, so that it can be
     // continued to a later end time.
-    if ((parameters.checkpoint_interval > 0 ||
-         parameters.checkpoint_wall_time_interval > 0) &&
+    if ((parameters.checkpoint.interval > 0 ||
+         parameters.checkpoint.wall_time_interval > 0) &&
         last_checkpoint_step != clock.step())
       write_checkpoint();
-    if (parameters.output_interval > 0 &&
-        clock.step() % parameters.output_interval != 0)
+    if (parameters.output.interval > 0 &&
+        clock.step() % parameters.output.interval != 0)
       postprocessor.write_fields(clock, grid, bodies, contacts);
-    if (!parameters.packing_output_file.empty())
+    if (!parameters.packing.output_file.empty())
       postprocessor.write_final_packing(clock, bodies, walls);
-    pcout << "Output written to " << parameters.output_directory << "/"
+    pcout << "Output written to " << parameters.output.directory << "/"
           << std::endl;
-    if (parameters.timer_summary)
+    if (parameters.output.timer_summary)
       {
         pcout << "Tangent factorisations: " << bodies.n_tangent_factorisations()
               << " in " << clock.step() << " steps" << std::endl;

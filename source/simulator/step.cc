@@ -18,7 +18,7 @@ namespace mpmcd
     catch (const ExceptionBase &)
       {
         // Nothing of the points has changed yet: redo the step in halves.
-        if (level >= parameters.max_step_halvings)
+        if (level >= parameters.time.max_step_halvings)
           throw;
         bodies.restore_step_start(start);
         advance(step_size / 2, level + 1);
@@ -35,7 +35,7 @@ namespace mpmcd
   Simulator<dim>::advance_adaptive()
   {
     double       size  = clock.first_adaptive_size();
-    const double limit = parameters.displacement_limit * grid.cell_size();
+    const double limit = parameters.time.displacement_limit * grid.cell_size();
     const auto   start = bodies.save_step_start();
     double       moved = 0;
     // The displacement of the last attempt rejected for the limit; whether
@@ -45,7 +45,7 @@ namespace mpmcd
     while (true)
       {
         std::string why, full_message;
-        double      factor = parameters.time_step_cut;
+        double      factor = clock.settings().cut;
         try
           {
             attempt_step(size);
@@ -70,7 +70,7 @@ namespace mpmcd
                 why            = "a material point moved " +
                       format_number(moved / grid.cell_size()) +
                       " cells, more than 'Time/Displacement limit' = " +
-                      format_number(parameters.displacement_limit);
+                      format_number(parameters.time.displacement_limit);
                 full_message = why;
                 factor       = std::max(0.1, 0.9 * limit / moved);
               }
@@ -90,16 +90,16 @@ namespace mpmcd
           break;
 
         const double smaller = factor * size;
-        AssertThrow(smaller >= parameters.minimum_time_step,
-                    ExcMessage("Numerical failure in step " +
-                               std::to_string(clock.step() + 1) +
-                               " (t = " + format_number(clock.time()) +
-                               " s): the time step would have to be cut to " +
-                               format_number(smaller) +
-                               " s, below 'Time/Minimum time step' = " +
-                               format_number(parameters.minimum_time_step) +
-                               " s. The last failure, at dt = " +
-                               format_number(size) + " s:\n" + full_message));
+        AssertThrow(
+          smaller >= parameters.time.minimum_time_step,
+          ExcMessage(
+            "Numerical failure in step " + std::to_string(clock.step() + 1) +
+            " (t = " + format_number(clock.time()) +
+            " s): the time step would have to be cut to " +
+            format_number(smaller) + " s, below 'Time/Minimum time step' = " +
+            format_number(parameters.time.minimum_time_step) +
+            " s. The last failure, at dt = " + format_number(size) + " s:\n" +
+            full_message));
         pcout << "Step " << clock.step() + 1
               << " (t = " << format_number(clock.time())
               << " s): time step cut from " << format_number(size) << " to "
@@ -165,7 +165,7 @@ namespace mpmcd
   {
     TimerOutput::Scope t(*timer, "apply_impacts");
     contacts.impulses().reinit(2 * contacts.n_contacts());
-    if (parameters.gap_rule == "inelastic")
+    if (parameters.contact.gap_rule == GapRule::inelastic)
       mpmcd::apply_impacts(
         parameters, walls, clock.step_size(), bodies, contacts);
   }
@@ -200,8 +200,8 @@ namespace mpmcd
   {
     TimerOutput::Scope t(*timer, "record_output");
     postprocessor.record_statistics(clock, bodies, contacts, walls, counters);
-    if (parameters.output_interval > 0 &&
-        clock.step() % parameters.output_interval == 0)
+    if (parameters.output.interval > 0 &&
+        clock.step() % parameters.output.interval == 0)
       postprocessor.write_fields(clock, grid, bodies, contacts);
   }
 

@@ -443,7 +443,7 @@ def report(ctx, records, res, cfg, figures):
         for sec in bl.TIMER_SECTIONS:
             t = p[bl.timer_key(sec)]
             rows.append([sec, fmt(t), fmt(t / p["steps"]),
-                         pct(t / p["step_compute_s"], 3) if sec != "record_output"
+                         pct(t / p["step_compute_s"], 3) if sec != "6 output"
                          else "(not counted)"])
         other = p["timer_total_s"] - sum(
             p[bl.timer_key(sec)] for sec in bl.TIMER_SECTIONS

@@ -306,7 +306,7 @@ def main(ctx):
 # evaluation
 # --------------------------------------------------------------------------
 
-S1, S2, S2I, S3A, S3S, S4C, S4S, S5, S6 = bl.TIMER_SECTIONS
+S1, S2, S3A, S3S, S4C, S4S, S5, S6 = bl.TIMER_SECTIONS
 
 # Each item: its title, the settings shown, the timer sections that do the
 # work in question, whether the step total includes the output, and the
@@ -323,7 +323,7 @@ ITEMS = [
      "rows": [("disk", "one disk, no walls"),
               ("disk_wall", "one disk, one far wall"),
               ("disk_body", "one disk, a far second body")],
-     "sections": [S2, S2I], "output": False,
+     "sections": [S2], "output": False,
      "pairs": [("disk", "disk_wall"), ("disk", "disk_body")]},
     {"key": "gravity",
      "title": "(3) No body force without gravity",
@@ -336,7 +336,7 @@ ITEMS = [
      "rows": [("base", "grid extent 1x (as written)"),
               ("extent%d" % EXTENT, "grid extent %dx (%dx the cells)"
                % (EXTENT, EXTENT ** 2))],
-     "sections": [S1, S2, S2I, S5], "output": False,
+     "sections": [S1, S2, S5], "output": False,
      "pairs": [("base", "extent%d" % EXTENT)]},
     {"key": "output",
      "title": "(5) Output only of the fields asked for",

@@ -48,17 +48,28 @@ FIGURE_DIR = os.path.join(TOP, "doc", "benchmarks")
 SECTION_ORDER = ["hertz", "plates", "rolling", "compaction", "cost",
                  "adaptive", "scaling", "reproducible"]
 
-# The TimerOutput sections of mpmcd, in the order of a step: each is named
-# like the function of Simulator that runs it (doc/design.md, "One step").
-TIMER_SECTIONS = ["transfer_to_grid", "detect_contacts", "apply_impacts",
-                  "assemble_and_factorise", "solve_linear",
-                  "assemble_compliance", "solve_contacts",
-                  "transfer_to_points", "record_output"]
+# The parts of a step that the benchmarks report, in its order. mpmcd's
+# TimerOutput sections are named like the simulator's functions that run
+# them (doc/design.md, "One step"); TIMER_PARTS maps each to its part
+# (detection and the start impacts were one section before 2026-12-20).
+TIMER_SECTIONS = ["1 transfer to grid", "2 contact detection",
+                  "3 assembly and factorisation", "3 linear solve",
+                  "4 contact compliance", "4 contact solve",
+                  "5 transfer to points", "6 output"]
+TIMER_PARTS = {"transfer_to_grid": "1 transfer to grid",
+               "detect_contacts": "2 contact detection",
+               "apply_impacts": "2 contact detection",
+               "assemble_and_factorise": "3 assembly and factorisation",
+               "solve_linear": "3 linear solve",
+               "assemble_compliance": "4 contact compliance",
+               "solve_contacts": "4 contact solve",
+               "transfer_to_points": "5 transfer to points",
+               "record_output": "6 output"}
 
 
 def timer_key(section):
-    """CSV column name of a timer section: 'solve_linear' -> t_solve_linear."""
-    return "t_" + re.sub(r"[^a-z0-9]+", "_", section.lower())
+    """CSV column name of a timer section: '3 linear solve' -> t_linear_solve."""
+    return "t_" + re.sub(r"[^a-z0-9]+", "_", section.split(" ", 1)[1].lower())
 
 
 # --------------------------------------------------------------------------
@@ -138,8 +149,9 @@ _TIMER_TOTAL = re.compile(r"Total wallclock time elapsed since start\s*\|\s*"
 
 
 def parse_timer(text):
-    """deal.II's TimerOutput summary on stdout -> ({section: (calls,
-    seconds)}, total seconds or None)."""
+    """deal.II's TimerOutput summary on stdout -> ({part: (calls,
+    seconds)}, total seconds or None), the sections summed by their part
+    (TIMER_PARTS)."""
     sections = {}
     total = None
     for line in text.splitlines():
@@ -149,7 +161,10 @@ def parse_timer(text):
             continue
         m = _TIMER_ROW.match(line.strip())
         if m and m.group(1) != "Section":
-            sections[m.group(1)] = (int(m.group(2)), float(m.group(3)))
+            part = TIMER_PARTS.get(m.group(1), m.group(1))
+            calls, seconds = sections.get(part, (0, 0.))
+            sections[part] = (calls + int(m.group(2)),
+                              seconds + float(m.group(3)))
     return sections, total
 
 

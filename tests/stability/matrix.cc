@@ -192,7 +192,7 @@ namespace
         mpmcd_tests::read_scene(text, prm, parameters);
         mpmcd::Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
         // Step by step, to measure the outlines' overlap after each step.
-        const double end = parameters.end_time * (1 - 1e-12);
+        const double end = parameters.time.end_time * (1 - 1e-12);
         for (unsigned int n = 0; n < 1000; ++n)
           {
             simulator.run_steps(1);
@@ -213,7 +213,7 @@ namespace
           }
         const bool finite  = sane;
         const bool apart   = marker_depth <= 0.5 * h && floor_depth <= 0.5 * h;
-        const bool bounded = excess <= parameters.energy_growth_limit;
+        const bool bounded = excess <= parameters.time.energy_growth_limit;
         sane               = finite && apart && bounded;
         outcome            = std::string("completed: finite ") +
                   (finite ? "OK" : "FAILED") + ", no interpenetration " +

@@ -133,7 +133,7 @@ namespace
       parameters,
       std::string(frictional ? "run_frictional_" : "run_frictionless_") +
         shape_functions + "_" + (compliance == "as needed" ? "needed" : "all"));
-    const double          dt = parameters.time_step;
+    const double          dt = parameters.time.time_step;
     mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
     sim.run_steps(5);
 

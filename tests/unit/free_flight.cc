@@ -220,7 +220,7 @@ main(int argc, char **argv)
                                      prm,
                                      parameters,
                                      "run_fall");
-        const Tensor<1, dim>  g = parameters.gravity;
+        const Tensor<1, dim>  g = parameters.physics.gravity;
         mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
         const auto            x0 = positions(sim);
         sim.run_steps(1);

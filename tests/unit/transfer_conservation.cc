@@ -363,7 +363,7 @@ main(int argc, char **argv)
           "point mass = rho pi R^2 (1e-3), sum V0 = pi R^2",
           std::abs(s.mass / (rho * numbers::PI * R * R) - 1) < 1e-3 &&
             std::abs(s.initial_volume / (numbers::PI * R * R) - 1) < 1e-3);
-        check_balances(sim, 5, {}, parameters.gravity, dt, 0);
+        check_balances(sim, 5, {}, parameters.physics.gravity, dt, 0);
         const mpmcd::Statistics &stats = sim.get_statistics();
         mpmcd_tests::check("x momentum unchanged (1e-12)",
                            std::abs(stats.get("body_0_vx", 5) - 0.3) <
@@ -409,7 +409,7 @@ main(int argc, char **argv)
                                      parameters,
                                      "run_wall_" + shape_functions);
         mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
-        check_balances(sim, 10, {"floor"}, parameters.gravity, dt, 0.3);
+        check_balances(sim, 10, {"floor"}, parameters.physics.gravity, dt, 0.3);
         const mpmcd::Statistics &stats   = sim.get_statistics();
         double                   impulse = 0;
         for (unsigned int row = 1; row < stats.n_rows(); ++row)

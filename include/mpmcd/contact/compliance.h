@@ -49,7 +49,7 @@ namespace mpmcd
      * its bound gets its columns, and the solve is repeated from those
      * forces, until no contact outside G would take a force. Returns the
      * sweeps of all solves and the last one's convergence. The sections
-     * "compliance" and "contact solve" of @p timer time it.
+     * "assemble_compliance" and "solve_contacts" of @p timer time it.
      */
     ContactSolverResult
     solve(const BodySystem<dim> &bodies,

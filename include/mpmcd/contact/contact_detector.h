@@ -3,8 +3,8 @@
 
 #include <mpmcd/body/body_system.h>
 #include <mpmcd/contact/contact_set.h>
-#include <mpmcd/geometry/outline.h>
 #include <mpmcd/contact/walls.h>
+#include <mpmcd/geometry/outline.h>
 #include <mpmcd/grid/background_grid.h>
 #include <mpmcd/scene/parameters.h>
 

@@ -35,11 +35,11 @@ namespace mpmcd
     using Key = std::tuple<unsigned int, unsigned int, NodeIndex>;
 
     /** The body on the side the normal points into. */
-    unsigned int body_a;
+    unsigned int body_a = numbers::invalid_unsigned_int;
     /** The other body, or numbers::invalid_unsigned_int for a wall. */
-    unsigned int body_b;
+    unsigned int body_b = numbers::invalid_unsigned_int;
     /** The wall, or numbers::invalid_unsigned_int for two bodies. */
-    unsigned int wall;
+    unsigned int wall = numbers::invalid_unsigned_int;
     /** Where the contact is. */
     Point<dim> location;
     /** Unit normal, from b into a. */
@@ -47,9 +47,9 @@ namespace mpmcd
     /** Unit tangent: the normal turned by +90 degrees. */
     Tensor<1, dim> tangent;
     /** Geometric gap between the outlines along the normal. */
-    double gap;
+    double gap = 0;
     /** Coulomb coefficient of the pair. */
-    double friction;
+    double friction = 0;
     /** Compact nodes of body a and their interpolation weights. */
     std::vector<std::pair<unsigned int, double>> nodes_a;
     /** Compact nodes of body b and their weights (empty for a wall). */
@@ -162,8 +162,9 @@ namespace mpmcd
     }
 
     /**
-     * One column of H^T on body @p b: the nodal force of a unit force along
-     * direction @p r (0 normal, 1 tangent) of contact @p c.
+     * One column of H^T on body @p b (one of the two bodies of contact
+     * @p c): the nodal force of a unit force along direction @p r (0 normal,
+     * 1 tangent) of contact @p c.
      */
     SparseNodal
     unit_force(const unsigned int b,

@@ -85,6 +85,7 @@ namespace mpmcd
      * state holds a NaN or infinity or the energy grew beyond 'Time/Energy
      * growth limit'. Call after every completed step (@p clock after its
      * end) and once before the first (step 0). Collective.
+     * The output directory must exist (Simulator::prepare_output()).
      */
     void
     record_statistics(const TimeStepper     &clock,

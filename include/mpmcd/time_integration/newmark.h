@@ -14,7 +14,8 @@ namespace mpmcd
   namespace Newmark
   {
     /**
-     * The predictor of constant acceleration: u = dt v + dt^2/4 a.
+     * The predictor u = dt v + dt^2/4 a: the trapezoidal displacement
+     * dt v + dt^2/4 (a + a_new) with a zero end acceleration a_new.
      */
     inline double
     predicted_displacement(const double dt, const double v, const double a)

@@ -41,6 +41,28 @@ namespace mpmcd
       unsigned int easy_newton_iterations = 0;
       /** 'Time/Max step halvings'. */
       unsigned int max_halvings = 0;
+
+      /**
+       * The settings of the subsection 'Time' of a scene's parameters
+       * (TimeParameters; a template, so that the clock does not depend on
+       * the scene).
+       */
+      template <class TimeParameters>
+      static Settings
+      from(const TimeParameters &time)
+      {
+        Settings settings;
+        settings.end_time               = time.end_time;
+        settings.time_step              = time.time_step;
+        settings.adaptive               = time.adaptive;
+        settings.minimum_time_step      = time.minimum_time_step;
+        settings.maximum_time_step      = time.maximum_time_step;
+        settings.growth                 = time.growth_factor;
+        settings.cut                    = time.cut_factor;
+        settings.easy_newton_iterations = time.easy_newton_iterations;
+        settings.max_halvings           = time.max_step_halvings;
+        return settings;
+      }
     };
 
     /**
