@@ -8,74 +8,19 @@
 #include <mpmcd/scene/parameters.h>
 #include <mpmcd/simulator.h>
 
-#include <deal.II/base/logstream.h>
-#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
-#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
-#include <iomanip>
-#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "tests_base.h"
+
 namespace mpmcd_tests
 {
-  using namespace dealii;
-
-  /**
-   * Open "output" on rank 0 (or "output" per rank for MPI tests when
-   * @p all_ranks) and attach deallog to it, with a fixed precision.
-   */
-  class Log
-  {
-  public:
-    explicit Log(const bool all_ranks = false, const unsigned int digits = 6)
-    {
-      const unsigned int rank =
-        Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-      if (rank == 0 || all_ranks)
-        {
-          file.open(rank == 0 ? "output" :
-                                "output_rank" + std::to_string(rank));
-          deallog.attach(file, false);
-        }
-      deallog << std::setprecision(digits);
-      deallog.depth_console(0);
-    }
-
-    ~Log()
-    {
-      deallog.detach();
-    }
-
-  private:
-    std::ofstream file;
-  };
-
-  /**
-   * Log whether @p condition holds, with @p what and the measured value;
-   * the test fails (the output differs) when a check fails.
-   */
-  inline void
-  check(const std::string &what, const bool condition)
-  {
-    deallog << what << ": " << (condition ? "OK" : "FAILED") << std::endl;
-  }
-
-  /**
-   * Relative difference of @p a and @p b.
-   */
-  inline double
-  relative_difference(const double a, const double b)
-  {
-    return std::abs(a - b) / std::max(std::abs(b), 1e-300);
-  }
-
   /**
    * Read a scene for a test from the text @p prm_text, with every output
    * silenced and written below the test's run directory.

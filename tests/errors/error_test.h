@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 #ifndef MPMCD_EXECUTABLE
 #  error "MPMCD_EXECUTABLE must be defined by tests/errors/CMakeLists.txt"

@@ -22,7 +22,7 @@
 #include <iostream>
 #include <random>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 using namespace dealii;
 

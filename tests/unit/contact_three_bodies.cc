@@ -52,7 +52,7 @@
 #include <string>
 #include <vector>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 using namespace dealii;
 

@@ -21,7 +21,7 @@
 #include <numeric>
 #include <random>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 using namespace dealii;
 

@@ -8,6 +8,7 @@
 // tangent; sigma_33 = 0 at the plane-stress thickness stretch; the 2D
 // models against the 3D law; the parameters and the inversion guard.
 
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/material/neo_hookean.h>
 
 #include <deal.II/base/symmetric_tensor.h>
@@ -18,7 +19,7 @@
 #include <random>
 #include <string>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 using namespace dealii;
 

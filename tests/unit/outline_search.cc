@@ -26,7 +26,7 @@
 #include <random>
 #include <vector>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 using namespace dealii;
 

@@ -40,7 +40,7 @@
 #include <tuple>
 #include <vector>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 using namespace dealii;
 

@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-#include "../tests.h"
+#include "../tests_base.h"
 
 using namespace dealii;
 
