@@ -11,6 +11,63 @@
 
 namespace mpmcd
 {
+  namespace
+  {
+    /**
+     * The one tangent kernel: the material stiffness of a point of volume
+     * @p V and step tangent @p C between its nodes a = order[p] and
+     * b = order[q], K_ab,ik = V sum_jl g_a,j C_ijkl g_b,l, through
+     * T = g_a . C. Row (p, i) and column (q, k) are at
+     * (p dim + i) n + q dim + k of @p K, with n = c.n_nodes dim.
+     */
+    template <int dim>
+    void
+    point_stiffness(const PointCache<dim> &c,
+                    const unsigned int    *order,
+                    const Tensor<4, dim>  &C,
+                    const double           V,
+                    double                *K)
+    {
+      const unsigned int n = c.n_nodes * dim;
+      for (unsigned int p = 0; p < c.n_nodes; ++p)
+        {
+          const Tensor<1, dim> &ga = c.gradients[order[p]];
+          Tensor<3, dim>        T;
+          for (unsigned int i = 0; i < dim; ++i)
+            for (unsigned int j = 0; j < dim; ++j)
+              for (unsigned int k = 0; k < dim; ++k)
+                for (unsigned int l = 0; l < dim; ++l)
+                  T[i][k][l] += ga[j] * C[i][j][k][l];
+          for (unsigned int i = 0; i < dim; ++i)
+            for (unsigned int q = 0; q < c.n_nodes; ++q)
+              {
+                const Tensor<1, dim> &gb = c.gradients[order[q]];
+                for (unsigned int k = 0; k < dim; ++k)
+                  K[(p * dim + i) * n + q * dim + k] = V * (T[i][k] * gb);
+              }
+        }
+    }
+
+
+
+    /**
+     * The order of the nodes of @p c by increasing index into @p order.
+     */
+    template <int dim>
+    void
+    sort_nodes(const PointCache<dim> &c, unsigned int *order)
+    {
+      for (unsigned int v = 0; v < c.n_nodes; ++v)
+        {
+          unsigned int w = v;
+          for (; w > 0 && c.nodes[order[w - 1]] > c.nodes[v]; --w)
+            order[w] = order[w - 1];
+          order[w] = v;
+        }
+    }
+  } // namespace
+
+
   template <int dim>
   void
   BodySystem<dim>::assemble_residual()
@@ -151,6 +208,7 @@ namespace mpmcd
         field.dofs.make_sparsity_pattern(grid, dsp, reach);
         field.sparsity = std::make_unique<SparsityPattern>();
         field.sparsity->copy_from(dsp);
+        field.half_bandwidth = field.sparsity->bandwidth();
         field.matrix = std::make_unique<SparseMatrix<double>>(*field.sparsity);
       }
 
@@ -189,12 +247,12 @@ namespace mpmcd
             // at every size measured, up to 10686 dofs: 1.9x in the
             // factorisation, 18x in the contact compliance's solves.)
             const double n  = field.dofs.n_dofs();
-            const double kd = BandCholesky::half_bandwidth(*field.matrix);
+            const double kd = field.half_bandwidth;
             if (parameters.solver.linear_solver == LinearSolver::direct &&
                 n * (kd + 1) * (kd + 1) <= 2e9)
               {
                 field.band = std::make_unique<BandCholesky>();
-                if (!field.band->factorize(*field.matrix))
+                if (!field.band->factorize(*field.matrix, field.half_bandwidth))
                   field.band.reset();
               }
             if (!field.band)
@@ -233,9 +291,9 @@ namespace mpmcd
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
     constexpr unsigned int max_support = BackgroundGrid<dim>::max_support;
-    std::array<unsigned int, max_support>                  order;
-    std::array<types::global_dof_index, max_support * dim> columns;
-    std::array<double, max_support * dim>                  row;
+    std::array<unsigned int, max_support>                     order;
+    std::array<types::global_dof_index, max_support * dim>    columns;
+    std::array<double, max_support * dim * max_support * dim> K;
     for (const auto &particle : particle_handler)
       {
         const PointCache<dim> &c = cache[particle.get_local_index()];
@@ -253,43 +311,19 @@ namespace mpmcd
 
         // The point's nodes in increasing order, so that each row goes into
         // the matrix by a merge with its sorted columns.
-        for (unsigned int v = 0; v < nc; ++v)
-          {
-            unsigned int w = v;
-            for (; w > 0 && c.nodes[order[w - 1]] > c.nodes[v]; --w)
-              order[w] = order[w - 1];
-            order[w] = v;
-          }
+        sort_nodes(c, order.data());
         for (unsigned int q = 0; q < nc; ++q)
           for (unsigned int k = 0; k < dim; ++k)
             columns[q * dim + k] = c.nodes[order[q]] * dim + k;
 
-        // K_ab,ik = V sum_jl g_a,j C_ijkl g_b,l, through T = g_a . C.
-        for (unsigned int p = 0; p < nc; ++p)
-          {
-            const Tensor<1, dim> &ga = c.gradients[order[p]];
-            Tensor<3, dim>        T;
-            for (unsigned int i = 0; i < dim; ++i)
-              for (unsigned int j = 0; j < dim; ++j)
-                for (unsigned int k = 0; k < dim; ++k)
-                  for (unsigned int l = 0; l < dim; ++l)
-                    T[i][k][l] += ga[j] * C[i][j][k][l];
-            for (unsigned int i = 0; i < dim; ++i)
-              {
-                for (unsigned int q = 0; q < nc; ++q)
-                  {
-                    const Tensor<1, dim> &gb = c.gradients[order[q]];
-                    for (unsigned int k = 0; k < dim; ++k)
-                      row[q * dim + k] = V * (T[i][k] * gb);
-                  }
-                field.matrix->add(columns[p * dim + i],
-                                  nc * dim,
-                                  columns.data(),
-                                  row.data(),
-                                  false,
-                                  true);
-              }
-          }
+        point_stiffness(c, order.data(), C, V, K.data());
+        for (unsigned int r = 0; r < nc * dim; ++r)
+          field.matrix->add(columns[r],
+                            nc * dim,
+                            columns.data(),
+                            &K[r * nc * dim],
+                            false,
+                            true);
       }
 
     // One exchange of the entries of all tangents split over ranks.
@@ -379,7 +413,11 @@ namespace mpmcd
     local_sum.reinit(n_entries - n_split, largest);
 
     constexpr unsigned int max_support = BackgroundGrid<dim>::max_support;
-    std::array<types::global_dof_index, max_support * dim> columns;
+    std::array<types::global_dof_index, max_support * dim>    columns;
+    std::array<double, max_support * dim * max_support * dim> K;
+    std::array<unsigned int, max_support>                     identity;
+    for (unsigned int v = 0; v < max_support; ++v)
+      identity[v] = v;
     for (const auto &particle : particle_handler)
       {
         const PointCache<dim> &c = cache[particle.get_local_index()];
@@ -398,32 +436,20 @@ namespace mpmcd
           for (unsigned int k = 0; k < dim; ++k)
             columns[q * dim + k] = c.nodes[q] * dim + k;
 
-        // K_ab,ik = V sum_jl g_a,j C_ijkl g_b,l, through T = g_a . C. C has
-        // major symmetry, so K is symmetric: only the entries on and above
-        // the diagonal are summed, and mirrored below.
+        // C has major symmetry, so K is symmetric: only the entries on and
+        // above the diagonal are summed, and mirrored below.
+        point_stiffness(c, identity.data(), C, V, K.data());
         for (unsigned int p = 0; p < nc; ++p)
-          {
-            const Tensor<1, dim> &ga = c.gradients[p];
-            Tensor<3, dim>        T;
+          for (unsigned int q = p; q < nc; ++q)
             for (unsigned int i = 0; i < dim; ++i)
-              for (unsigned int j = 0; j < dim; ++j)
-                for (unsigned int k = 0; k < dim; ++k)
-                  for (unsigned int l = 0; l < dim; ++l)
-                    T[i][k][l] += ga[j] * C[i][j][k][l];
-            for (unsigned int q = p; q < nc; ++q)
-              {
-                const Tensor<1, dim> &gb = c.gradients[q];
-                for (unsigned int i = 0; i < dim; ++i)
-                  for (unsigned int k = (q == p ? i : 0); k < dim; ++k)
-                    {
-                      const auto row = columns[p * dim + i],
-                                 col = columns[q * dim + k];
-                      sum.add(start + sparsity(std::min(row, col),
-                                               std::max(row, col)),
-                              V * (T[i][k] * gb));
-                    }
-              }
-          }
+              for (unsigned int k = (q == p ? i : 0); k < dim; ++k)
+                {
+                  const auto row = columns[p * dim + i],
+                             col = columns[q * dim + k];
+                  sum.add(start +
+                            sparsity(std::min(row, col), std::max(row, col)),
+                          K[(p * dim + i) * nc * dim + q * dim + k]);
+                }
       }
     split_sum.sum_over_ranks(mpi_communicator);
 

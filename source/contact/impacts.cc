@@ -16,6 +16,8 @@ namespace mpmcd
     const unsigned int nb = bodies.n_bodies();
     const unsigned int n  = contacts.n_contacts();
     contacts.impulses().reinit(2 * n);
+    if (parameters.contact.gap_rule != GapRule::inelastic)
+      return;
 
     // Contacts whose start velocity would close more than the gap within the
     // step, with zero end velocity: under the displacement rule they would

@@ -164,10 +164,8 @@ namespace mpmcd
   Simulator<dim>::apply_impacts()
   {
     TimerOutput::Scope t(*timer, "apply_impacts");
-    contacts.impulses().reinit(2 * contacts.n_contacts());
-    if (parameters.contact.gap_rule == GapRule::inelastic)
-      mpmcd::apply_impacts(
-        parameters, walls, clock.step_size(), bodies, contacts);
+    mpmcd::apply_impacts(
+      parameters, walls, clock.step_size(), bodies, contacts);
   }
 
 

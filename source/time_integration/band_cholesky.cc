@@ -18,9 +18,20 @@ namespace mpmcd
   bool
   BandCholesky::factorize(const SparseMatrix<double> &matrix)
   {
+    return factorize(matrix, half_bandwidth(matrix));
+  }
+
+
+
+  bool
+  BandCholesky::factorize(const SparseMatrix<double> &matrix,
+                          const unsigned int          half_bandwidth)
+  {
     Assert(matrix.m() == matrix.n(), ExcNotQuadratic());
+    Assert(half_bandwidth == BandCholesky::half_bandwidth(matrix),
+           ExcInternalError());
     n_rows = matrix.m();
-    kd     = half_bandwidth(matrix);
+    kd     = half_bandwidth;
     band.assign(static_cast<std::size_t>(kd + 1) * n_rows, 0.);
     const unsigned int ldab = kd + 1;
 

@@ -60,6 +60,8 @@ namespace mpmcd
      * tangent (see Body::owner).
      */
     std::unique_ptr<SparsityPattern> sparsity;
+    /** The half bandwidth max |i - j| of sparsity, kept with it. */
+    unsigned int half_bandwidth = 0;
     /**
      * Tangent K = K_material + 4/dt^2 M: complete on the owner rank after
      * BodySystem::assemble_and_factorise(); released elsewhere.

@@ -14,7 +14,8 @@ namespace mpmcd
    * have to bounce back (their start velocity closes more than the gap
    * within the step of size @p dt), from the bodies' instantaneous (lumped
    * mass) compliance, Signorini and Coulomb. They go into
-   * ContactSet::impulses() and change the bodies' start velocities.
+   * ContactSet::impulses() and change the bodies' start velocities. Under
+   * any other gap rule the impulses are zero (sized to the contacts).
    */
   template <int dim>
   void

@@ -28,10 +28,16 @@ namespace mpmcd
     half_bandwidth(const SparseMatrix<double> &matrix);
 
     /**
-     * Factorise @p matrix. Returns false, and leaves the object empty, if
-     * the matrix is not symmetric to a relative 1e-12 of its largest entry
-     * or not positive definite (the caller then uses another solver).
+     * Factorise @p matrix, of half bandwidth @p kd (half_bandwidth(),
+     * which the caller may have kept with the sparsity pattern). Returns
+     * false, and leaves the object empty, if the matrix is not symmetric to
+     * a relative 1e-12 of its largest entry or not positive definite (the
+     * caller then uses another solver).
      */
+    bool
+    factorize(const SparseMatrix<double> &matrix, const unsigned int kd);
+
+    /** The same, with the half bandwidth computed from @p matrix. */
     bool
     factorize(const SparseMatrix<double> &matrix);
 
