@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/body/body_system.h>
 #include <mpmcd/body/shape.h>
 
@@ -27,6 +28,18 @@ namespace mpmcd
                                        grid.lower_corner(),
                                        h,
                                        body.points_per_direction);
+        // A body without points would have no mass: NaN in its statistics.
+        AssertThrow(!seeds.empty(),
+                    ExcMessage(
+                      parameters.body_name(b) +
+                      " is too small to hold a material point: a point is "
+                      "seeded in each sub-cell (of size 'Grid/Cell size' / "
+                      "'Points per cell' = " +
+                      format_number(h / body.points_per_direction) +
+                      " m) that the body covers by more than 0.1%, and it "
+                      "covers none. Enlarge the body, "
+                      "or reduce 'Grid/Cell size' or raise the body's 'Points "
+                      "per cell'."));
         // The centre of the seeds, for the initial rotation.
         Point<dim> center;
         double     volume = 0;

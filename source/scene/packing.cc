@@ -304,8 +304,11 @@ namespace mpmcd
 
 
   std::vector<PackedDisk>
-  read_packing(const std::string &filename)
+  read_packing(const std::string         &filename,
+               std::vector<unsigned int> *line_numbers)
   {
+    if (line_numbers != nullptr)
+      line_numbers->clear();
     std::ifstream in(filename);
     AssertThrow(in,
                 ExcMessage("Cannot open the packing file '" + filename +
@@ -333,6 +336,8 @@ namespace mpmcd
                     ExcMessage(where + "the radius r must be positive, " +
                                "found '" + line + "'."));
         disks.push_back({Point<2>(values[0], values[1]), values[2]});
+        if (line_numbers != nullptr)
+          line_numbers->push_back(line_number);
       }
     AssertThrow(!in.bad(),
                 ExcMessage("Could not read the packing file '" + filename +

@@ -5,15 +5,111 @@
 #include <deal.II/base/utilities.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 
 #include "parameter_tools.h"
 
 namespace mpmcd
 {
   using namespace ParameterTools;
+
+  namespace
+  {
+    /**
+     * A name as ParameterHandler stores it in its paths (deal.II's mangling:
+     * letters and digits kept, every other byte as '_' and two hex digits).
+     */
+    std::string
+    mangled(const std::string &name)
+    {
+      static const char hex[] = "0123456789abcdef";
+      std::string       result;
+      for (const char c : name)
+        if (std::isalnum(static_cast<unsigned char>(c)))
+          result.push_back(c);
+        else
+          {
+            result.push_back('_');
+            result.push_back(hex[static_cast<unsigned char>(c) / 16]);
+            result.push_back(hex[static_cast<unsigned char>(c) % 16]);
+          }
+      return result;
+    }
+
+    /**
+     * How many of @p unset (paths of entries that the input did not set, as
+     * ParameterHandler::get_entries_wrongly_not_set() gives them) lie in
+     * the subsection @p section/@p name.
+     */
+    std::size_t
+    n_unset_in(const std::set<std::string> &unset,
+               const std::string           &section,
+               const std::string           &name)
+    {
+      const std::string prefix = mangled(section) + "." + mangled(name) + ".";
+      std::size_t       n      = 0;
+      for (auto it = unset.lower_bound(prefix);
+           it != unset.end() && it->compare(0, prefix.size(), prefix) == 0;
+           ++it)
+        ++n;
+      return n;
+    }
+
+
+
+    /**
+     * Refuse a body counted by 'Bodies/Number of bodies' or a wall named in
+     * 'Walls/Names' whose subsection the input (file and --set) never
+     * writes: it would silently be a body or wall of default values. Their
+     * entries are declared 'has to be set', so @p prm knows which entries
+     * the input set; a subsection none of whose own entries is set is not
+     * in the input (or empty).
+     */
+    template <int dim>
+    void
+    check_subsections_written(const ParameterHandler         &prm,
+                              const std::string              &filename,
+                              const unsigned int              n_bodies,
+                              const std::vector<std::string> &wall_names)
+    {
+      const std::set<std::string> unset = prm.get_entries_wrongly_not_set();
+      // The number of tracked entries of one body and one wall.
+      ParameterHandler scratch;
+      scratch.enter_subsection("Body");
+      BodyParameters<dim>::declare_parameters(scratch, true);
+      scratch.leave_subsection();
+      const std::size_t n_body_entries =
+        scratch.get_entries_wrongly_not_set().size();
+      WallParameters<dim>::declare_parameters(scratch, "wall");
+      const std::size_t n_wall_entries =
+        scratch.get_entries_wrongly_not_set().size() - n_body_entries;
+
+      for (unsigned int b = 0; b < n_bodies; ++b)
+        {
+          const std::string name = "Body " + std::to_string(b);
+          AssertThrow(n_unset_in(unset, "Bodies", name) < n_body_entries,
+                      ExcMessage(
+                        "Parameter 'Bodies/Number of bodies' = " +
+                        std::to_string(n_bodies) + " counts the body '" + name +
+                        "', but '" + filename + "' has no 'subsection " + name +
+                        "' in 'subsection Bodies' (or sets none of its "
+                        "entries): it would be a default body. Add the "
+                        "subsection or lower 'Bodies/Number of bodies'."));
+        }
+      for (const auto &name : wall_names)
+        AssertThrow(n_unset_in(unset, "Walls", name) < n_wall_entries,
+                    ExcMessage("Parameter 'Walls/Names' lists the wall '" +
+                               name + "', but '" + filename +
+                               "' has no 'subsection " + name +
+                               "' in 'subsection Walls' (or sets none of its "
+                               "entries): it would be a default wall. Add "
+                               "the subsection or remove the name."));
+    }
+  } // namespace
 
 
 
@@ -171,6 +267,23 @@ namespace mpmcd
 
 
 
+  template <int dim>
+  std::string
+  Parameters<dim>::body_name(const unsigned int b) const
+  {
+    const std::string name = "Body " + std::to_string(b);
+    if (b < n_listed_bodies)
+      return name + " ('Bodies/" + name + "')";
+    const unsigned int k = b - n_listed_bodies;
+    if (packing.source == PackingSource::file && k < packing.file_lines.size())
+      return name + " (packing file '" + packing.file + "', line " +
+             std::to_string(packing.file_lines[k]) + ", 'Packing/File')";
+    return name + " (disk " + std::to_string(k) +
+           " of the random packing, 'Packing/Source')";
+  }
+
+
+
   void
   set_parameter(ParameterHandler  &prm,
                 const std::string &path,
@@ -246,6 +359,7 @@ namespace mpmcd
     prm.parse_input(filename, "", false);
     for (const auto &o : overrides)
       set_parameter(prm, o.first, o.second);
+    check_subsections_written<dim>(prm, filename, n_bodies, wall_names);
     parameters.input_directory =
       std::filesystem::path(filename).parent_path().string();
     if (parameters.input_directory.empty())

@@ -15,54 +15,69 @@ namespace mpmcd
   BodyParameters<dim>::declare_parameters(ParameterHandler &prm,
                                           const bool        with_shape)
   {
+    // The entries of a listed body are declared 'has to be set' (without
+    // requiring it): ParameterHandler then records whether the input set
+    // them, and read_parameters() refuses a body whose subsection sets
+    // none (a subsection missing from the file).
+    const bool listed = with_shape;
     if (with_shape)
       {
         prm.declare_entry("Shape",
                           "disk",
                           Patterns::Selection("disk|rectangle"),
-                          "Initial shape of the body.");
+                          "Initial shape of the body.",
+                          listed);
         prm.declare_entry("Center",
                           zero_vector<dim>(),
                           vector_pattern<dim>(),
-                          "Centre of a disk [m].");
+                          "Centre of a disk [m].",
+                          listed);
         prm.declare_entry("Radius",
                           "5e-4",
                           Patterns::Double(),
-                          "Radius of a disk [m]; must be positive.");
+                          "Radius of a disk [m]; must be positive.",
+                          listed);
         prm.declare_entry("Lower corner",
                           zero_vector<dim>(),
                           vector_pattern<dim>(),
-                          "Lower corner of a rectangle [m].");
+                          "Lower corner of a rectangle [m].",
+                          listed);
         prm.declare_entry("Upper corner",
                           zero_vector<dim>(),
                           vector_pattern<dim>(),
-                          "Upper corner of a rectangle [m].");
+                          "Upper corner of a rectangle [m].",
+                          listed);
       }
     prm.declare_entry("Velocity",
                       zero_vector<dim>(),
                       vector_pattern<dim>(),
-                      "Initial velocity [m/s].");
+                      "Initial velocity [m/s].",
+                      listed);
     prm.declare_entry("Density",
                       "990",
                       Patterns::Double(),
-                      "Mass density [kg/m^3]; must be positive.");
+                      "Mass density [kg/m^3]; must be positive.",
+                      listed);
     prm.declare_entry("Points per cell",
                       "2",
                       Patterns::Integer(1, 8),
                       "Material points per cell and direction (2 gives "
-                      "the paper's 2x2 per cell).");
+                      "the paper's 2x2 per cell).",
+                      listed);
     prm.declare_entry("Material",
                       "linear elastic",
                       Patterns::Selection(MaterialFactory<dim>::names()),
                       "Constitutive law of the body, set in its "
                       "subsection of the same name. " +
-                        MaterialFactory<dim>::descriptions());
+                        MaterialFactory<dim>::descriptions(),
+                      listed);
     MaterialFactory<dim>::declare_parameters(prm);
     prm.declare_entry("Angular velocity",
                       "0",
                       Patterns::Double(),
                       "Initial angular velocity about the body's centre "
-                      "of mass [rad/s] (2D), added to 'Velocity'.");
+                      "of mass [rad/s] (2D), added to 'Velocity'.",
+                      listed);
     prm.declare_entry(
       "Rigid",
       "false",
@@ -71,7 +86,8 @@ namespace mpmcd
       "2D (the paper's limit of frozen internal degrees of freedom, plain "
       "Contact Dynamics), through the same contact solver; its material "
       "is not used. Its points carry its mass and give the contact "
-      "normals.");
+      "normals.",
+      listed);
   }
 
 
@@ -146,25 +162,31 @@ namespace mpmcd
   WallParameters<dim>::declare_parameters(ParameterHandler  &prm,
                                           const std::string &name)
   {
+    // Declared 'has to be set' (without requiring it), so that
+    // read_parameters() sees whether the input has the wall's subsection.
     prm.enter_subsection(name);
     prm.declare_entry("Point",
                       zero_vector<dim>(),
                       vector_pattern<dim>(),
-                      "A point on the wall's plane at t = 0 [m].");
+                      "A point on the wall's plane at t = 0 [m].",
+                      true);
     prm.declare_entry("Normal",
                       unit_vector<dim>(dim - 1),
                       vector_pattern<dim>(),
                       "Normal of the plane, pointing to the side of the "
-                      "bodies; normalised on input.");
+                      "bodies; normalised on input.",
+                      true);
     prm.declare_entry("Velocity",
                       zero_vector<dim>(),
                       vector_pattern<dim>(),
-                      "Prescribed velocity of the wall [m/s].");
+                      "Prescribed velocity of the wall [m/s].",
+                      true);
     prm.declare_entry("Friction coefficient",
                       "0",
                       Patterns::Double(0),
                       "Coulomb friction coefficient between the wall "
-                      "and the bodies.");
+                      "and the bodies.",
+                      true);
     prm.declare_entry(
       "Control",
       "velocity",
@@ -174,17 +196,20 @@ namespace mpmcd
       "compressive stress 'Target stress' (normal force over the "
       "width of the box, 'Box/Walls'): its speed is 'Maximum speed' "
       "times (target - measured)/target, clipped to +-'Maximum "
-      "speed', set after every step from that step's force.");
+      "speed', set after every step from that step's force.",
+      true);
     prm.declare_entry("Target stress",
                       "0",
                       Patterns::Double(0),
                       "The compressive stress a stress-controlled wall "
-                      "holds [Pa].");
+                      "holds [Pa].",
+                      true);
     prm.declare_entry("Maximum speed",
                       "1",
                       Patterns::Double(0),
                       "Largest speed of a stress-controlled wall "
-                      "[m/s].");
+                      "[m/s].",
+                      true);
     prm.leave_subsection();
   }
 

@@ -118,7 +118,7 @@ namespace mpmcd
           file = input_directory + "/" + file;
         try
           {
-            disks = read_packing(file);
+            disks = read_packing(file, &file_lines);
           }
         catch (const std::exception &e)
           {

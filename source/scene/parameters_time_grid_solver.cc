@@ -1,4 +1,7 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/scene/parameters_time_grid_solver.h>
+
+#include <cmath>
 
 #include "parameter_tools.h"
 
@@ -197,6 +200,30 @@ namespace mpmcd
               "Parameters 'Grid/Upper corner' and 'Grid/Lower corner': the "
               "upper corner must lie above the lower one in every "
               "coordinate.");
+    // The grid ends at a whole number of cells: a cell larger than the
+    // extent would move 'Upper corner' by more than a cell.
+    double n_cells = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double extent = upper[d] - lower[d];
+        require(cell_size <= extent * (1 + 1e-9),
+                "Parameter 'Grid/Cell size' = " + cell_size_text +
+                  " exceeds the extent of the grid in coordinate " +
+                  std::to_string(d) + " (" + format_number(extent) +
+                  " m, 'Grid/Lower corner' to 'Grid/Upper corner'): the grid "
+                  "would silently grow past 'Grid/Upper corner'. Use a cell "
+                  "no larger than the grid.");
+        n_cells *= std::ceil(extent / cell_size - 1e-9);
+      }
+    // Every rank holds the whole coarse grid (about 1 kB a cell): refuse a
+    // grid that cannot fit before it is made.
+    require(n_cells <= max_cells,
+            "Parameter 'Grid/Cell size' = " + cell_size_text + " gives " +
+              format_number(n_cells) + " cells between 'Grid/Lower corner' " +
+              "and 'Grid/Upper corner', more than the " +
+              format_number(max_cells) +
+              " a grid may have (every rank holds the whole grid, about 1 kB " +
+              "a cell): use a larger cell or a smaller grid.");
   }
 
 

@@ -95,10 +95,12 @@ namespace mpmcd
    * one comma. Throws one message naming the file, the line and the rule
    * broken if the file cannot be opened, a line is not three numbers, a
    * number is not finite, a radius is not positive, or the file holds no
-   * disks.
+   * disks. If @p line_numbers is given, it receives the line of each disk
+   * (counted from 1), for messages about a disk.
    */
   std::vector<PackedDisk>
-  read_packing(const std::string &filename);
+  read_packing(const std::string         &filename,
+               std::vector<unsigned int> *line_numbers = nullptr);
 
   /**
    * The smallest clearance |c_i - c_j| - r_i - r_j over all pairs of

@@ -44,6 +44,14 @@ namespace mpmcd
     void
     parse_parameters(ParameterHandler &prm);
 
+    /**
+     * Body @p b and where the input gives it, for messages: "Body 2
+     * ('Bodies/Body 2')", or its packing file and line, or its place in the
+     * random packing.
+     */
+    std::string
+    body_name(const unsigned int b) const;
+
     /** The subsection 'Time'. */
     TimeParameters time;
     /** The subsection 'Grid'. */

@@ -59,6 +59,8 @@ namespace mpmcd
     PackingSource source;
     /** The packing file ('Packing/File'), with the input directory. */
     std::string file;
+    /** The line of #file that each disk was read from (Source = file). */
+    std::vector<unsigned int> file_lines;
     /** The file in the output directory the final packing is written to. */
     std::string output_file;
     /** The name of the wall placed on top of the packing, or empty. */

@@ -83,6 +83,13 @@ namespace mpmcd
     void
     parse_parameters(ParameterHandler &prm);
 
+    /**
+     * The most cells a grid may have: every rank holds the whole coarse
+     * grid, about 1 kB a cell (measured: 1.3 kB a cell with its points), so
+     * 1e7 cells take some 10 GB on each rank.
+     */
+    static constexpr double max_cells = 1e7;
+
     /** Cell size h. */
     double cell_size;
     /** Lower corner of the grid. */
