@@ -1,4 +1,5 @@
 #include <mpmcd/body/shape.h>
+#include <mpmcd/scene/initial_overlap.h>
 #include <mpmcd/simulator.h>
 
 #include <deal.II/base/mpi.h>
@@ -98,6 +99,7 @@ namespace mpmcd
     AssertThrow(parameters.bodies.size() > 0,
                 ExcMessage("Parameter 'Bodies/Number of bodies' must be at "
                            "least 1."));
+    check_initial_overlaps(parameters);
   }
 
 
