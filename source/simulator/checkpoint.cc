@@ -203,6 +203,20 @@ namespace mpmcd
                                "mpmcd?"));
       }
 
+    // A run is continued forward only: an end time before the checkpoint
+    // would run no step and leave a parameters.prm that does not describe
+    // the output.
+    AssertThrow(parameters.time.end_time >=
+                  clock.time() - 1e-9 * parameters.time.time_step,
+                ExcMessage("Cannot resume from '" + file +
+                           "': parameter 'Time/End time' = " +
+                           format_number(parameters.time.end_time) +
+                           " s lies before the time of the checkpoint, t = " +
+                           format_number(clock.time()) + " s (step " +
+                           std::to_string(clock.step()) +
+                           "). Set 'Time/End time' to at least " +
+                           format_number(clock.time()) +
+                           " s to continue the run."));
     const unsigned int per_point = 1 + dim + P::n_properties;
     AssertThrow(points.size() % per_point == 0 &&
                   points.size() / per_point == bodies.n_initial_points(),
