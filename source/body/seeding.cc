@@ -4,7 +4,7 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <map>
+#include <vector>
 
 namespace mpmcd
 {
@@ -125,27 +125,34 @@ namespace mpmcd
     const unsigned int n_properties = PointProperty<dim>::n_properties;
     AssertDimension(ids.size(), positions.size());
     AssertDimension(properties.size(), positions.size() * n_properties);
-    // The owner of a point is found arithmetically on the uniform grid.
-    std::map<std::uint64_t, typename Triangulation<dim>::active_cell_iterator>
-      owned_cells;
+    // The owner of a point is found arithmetically on the uniform grid: a
+    // table of the owned cells by their index (linear in the cells, where a
+    // map cost a search per point).
+    std::vector<typename Triangulation<dim>::active_cell_iterator> owned_cells(
+      grid.n_cells());
+    std::vector<bool> owned(grid.n_cells(), false);
     for (const auto &cell : grid.get_triangulation().active_cell_iterators())
       if (cell->is_locally_owned())
-        owned_cells.emplace(
-          grid.cell_index(grid.cell_coordinates(cell->center())), cell);
+        {
+          const std::uint64_t index =
+            grid.cell_index(grid.cell_coordinates(cell->center()));
+          owned_cells[index] = cell;
+          owned[index]       = true;
+        }
     for (unsigned int i = 0; i < positions.size(); ++i)
       {
-        const auto it = owned_cells.find(
-          grid.cell_index(grid.cell_coordinates(positions[i])));
-        if (it == owned_cells.end())
+        const std::uint64_t index =
+          grid.cell_index(grid.cell_coordinates(positions[i]));
+        if (!owned[index])
           continue;
+        const auto      &cell = owned_cells[index];
         const Point<dim> reference =
-          grid.get_mapping().transform_real_to_unit_cell(it->second,
-                                                         positions[i]);
+          grid.get_mapping().transform_real_to_unit_cell(cell, positions[i]);
         particle_handler.insert_particle(
           positions[i],
           reference,
           ids[i],
-          it->second,
+          cell,
           ArrayView<const double>(properties.data() + i * n_properties,
                                   n_properties));
       }
