@@ -31,6 +31,10 @@ set_target_properties(mpmcd_library PROPERTIES OUTPUT_NAME mpmcd)
 target_include_directories(mpmcd_library PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(mpmcd_library PRIVATE -Wall -Wextra)
 deal_ii_setup_target(mpmcd_library)
+# The band Cholesky calls LAPACK's dpbtrf, which deal.II has no wrapper for:
+# the LAPACK that Debian's alternatives select (OpenBLAS after scripts/setup).
+find_package(LAPACK REQUIRED)
+target_link_libraries(mpmcd_library ${LAPACK_LIBRARIES})
 
 add_executable(mpmcd ${CMAKE_SOURCE_DIR}/source/main.cc)
 target_compile_options(mpmcd PRIVATE -Wall -Wextra)

@@ -252,7 +252,11 @@ namespace mpmcd
                 n * (kd + 1) * (kd + 1) <= 2e9)
               {
                 field.band = std::make_unique<BandCholesky>();
-                if (!field.band->factorize(*field.matrix, field.half_bandwidth))
+                if (!field.band->factorize(
+                      *field.matrix,
+                      field.half_bandwidth,
+                      parameters.solver.band_factorisation ==
+                        BandFactorisation::lapack))
                   field.band.reset();
               }
             if (!field.band)

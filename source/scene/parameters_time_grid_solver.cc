@@ -235,6 +235,20 @@ namespace mpmcd
         "otherwise), 'umfpack' (always UMFPACK) or 'cg-amg' (conjugate "
         "gradients with Trilinos ML algebraic multigrid).");
       prm.declare_entry(
+        "Band factorisation",
+        "LAPACK",
+        Patterns::Selection("LAPACK|built-in"),
+        "How 'Linear solver = direct' factorises a band tangent: 'LAPACK' "
+        "(the blocked dpbtrf of the LAPACK that the system provides; "
+        "scripts/setup installs OpenBLAS, on which it was 4.6 to 8.6 times "
+        "faster than 'built-in' for the bodies' band matrices) or "
+        "'built-in' (mpmcd's own code of LAPACK's unblocked dpbtf2, about "
+        "as fast as the reference LAPACK's dpbtrf; its bits are the same on "
+        "every CPU and with any LAPACK, while OpenBLAS chooses its kernels "
+        "by the CPU, so that its last bits may differ between machines). "
+        "The two agree to rounding (about 1e-12 relative in a scene's "
+        "statistics).");
+      prm.declare_entry(
         "Tangent update",
         "every iteration",
         Patterns::Selection("every iteration|every step|when needed"),
@@ -302,6 +316,12 @@ namespace mpmcd
                                   {"cg-amg", LinearSolver::cg_amg}},
                                  "Solver/Linear solver");
     linear_tolerance = prm.get_double("Linear solver tolerance");
+    band_factorisation =
+      parse_option<BandFactorisation>(prm.get("Band factorisation"),
+                                      {{"LAPACK", BandFactorisation::lapack},
+                                       {"built-in",
+                                        BandFactorisation::built_in}},
+                                      "Solver/Band factorisation");
     tangent_update =
       parse_option<TangentUpdate>(prm.get("Tangent update"),
                                   {{"every iteration",

@@ -5,6 +5,16 @@
 #include <algorithm>
 #include <cmath>
 
+// LAPACK's band Cholesky factorisation (Fortran interface; deal.II 9.4's
+// lapack_templates.h has no wrapper for it).
+extern "C" void
+dpbtrf_(const char *uplo,
+        const int  *n,
+        const int  *kd,
+        double     *ab,
+        const int  *ldab,
+        int        *info);
+
 namespace mpmcd
 {
   unsigned int
@@ -25,7 +35,8 @@ namespace mpmcd
 
   bool
   BandCholesky::factorize(const SparseMatrix<double> &matrix,
-                          const unsigned int          half_bandwidth)
+                          const unsigned int          half_bandwidth,
+                          const bool                  use_lapack)
   {
     Assert(matrix.m() == matrix.n(), ExcNotQuadratic());
     Assert(half_bandwidth == BandCholesky::half_bandwidth(matrix),
@@ -58,6 +69,32 @@ namespace mpmcd
             }
         }
 
+    bool positive_definite = false;
+    if (use_lapack)
+      {
+        const int n = n_rows, k = kd, ld = ldab;
+        int       info = 0;
+        if (n > 0)
+          dpbtrf_("L", &n, &k, band.data(), &ld, &info);
+        // info > 0 for a matrix that is not positive definite; a NaN may
+        // pass through with info = 0, but not through the pivots' check.
+        positive_definite = info == 0;
+        for (unsigned int j = 0; positive_definite && j < n_rows; ++j)
+          positive_definite = band[static_cast<std::size_t>(j) * ldab] > 0;
+      }
+    else
+      positive_definite = factorize_unblocked();
+    if (!positive_definite)
+      *this = BandCholesky();
+    return positive_definite;
+  }
+
+
+
+  bool
+  BandCholesky::factorize_unblocked()
+  {
+    const unsigned int ldab = kd + 1;
     // Column by column as LAPACK's dpbtf2 (the pivot, the column below it,
     // the rank-one update of the kd x kd triangle that follows), in blocks
     // of four columns: a block's updates of the columns after it are made
@@ -75,10 +112,7 @@ namespace mpmcd
             double *const      column =
               band.data() + static_cast<std::size_t>(j) * ldab;
             if (!(column[0] > 0))
-              {
-                *this = BandCholesky();
-                return false;
-              }
+              return false;
             const double       pivot = std::sqrt(column[0]);
             const unsigned int m     = std::min(kd, n_rows - 1 - j);
             column[0]                = pivot;

@@ -7,7 +7,9 @@
 //    at f's first nonzero;
 //  * a diagonal matrix is solved to round-off (x = f / d to 4e-16);
 //  * a matrix that is not symmetric, or not positive definite, is refused,
-//    so that the caller falls back to the sparse LU.
+//    so that the caller falls back to the sparse LU;
+//  * each of these by mpmcd's own factorisation and by LAPACK's dpbtrf, and
+//    the two solve a wide band (kd = 105, dpbtrf's blocked path) alike.
 
 #include <mpmcd/time_integration/band_cholesky.h>
 
@@ -83,7 +85,7 @@ namespace
 
 
   void
-  test_tangent_like(std::mt19937 &rng)
+  test_tangent_like(std::mt19937 &rng, const bool lapack)
   {
     SparsityPattern sparsity;
     make_pattern(9, 7, 2, sparsity);
@@ -91,7 +93,8 @@ namespace
     fill_spd(K, rng);
 
     mpmcd::BandCholesky L;
-    const bool          ok = L.factorize(K);
+    const bool          ok =
+      L.factorize(K, mpmcd::BandCholesky::half_bandwidth(K), lapack);
     mpmcd_tests::check("symmetric positive definite: factorised", ok);
     deallog << "n = " << L.n() << ", half bandwidth = " << L.bandwidth()
             << std::endl;
@@ -134,7 +137,7 @@ namespace
 
 
   void
-  test_diagonal()
+  test_diagonal(const bool lapack)
   {
     SparsityPattern sparsity;
     make_pattern(3, 3, 0, sparsity);
@@ -143,7 +146,7 @@ namespace
       for (auto it = K.begin(i); it != K.end(i); ++it)
         it->value() = it->column() == i ? 4. * (i + 1) : 0.;
     mpmcd::BandCholesky L;
-    L.factorize(K);
+    L.factorize(K, mpmcd::BandCholesky::half_bandwidth(K), lapack);
     Vector<double> f(K.m()), x;
     for (unsigned int i = 0; i < f.size(); ++i)
       f[i] = 3. * i - 1;
@@ -162,7 +165,7 @@ namespace
 
 
   void
-  test_refused(std::mt19937 &rng)
+  test_refused(std::mt19937 &rng, const bool lapack)
   {
     SparsityPattern sparsity;
     make_pattern(5, 4, 1, sparsity);
@@ -174,14 +177,50 @@ namespace
     A.set(3, 5, A(3, 5) + 1e-3);
     mpmcd::BandCholesky L;
     mpmcd_tests::check("not symmetric (1e-3 in one entry): refused",
-                       !L.factorize(A) && L.n() == 0);
+                       !L.factorize(A,
+                                    mpmcd::BandCholesky::half_bandwidth(A),
+                                    lapack) &&
+                         L.n() == 0);
 
     A.copy_from(K);
     A.set(17, 17, -A(17, 17));
     mpmcd_tests::check("symmetric, not positive definite: refused",
-                       !L.factorize(A) && L.n() == 0);
+                       !L.factorize(A,
+                                    mpmcd::BandCholesky::half_bandwidth(A),
+                                    lapack) &&
+                         L.n() == 0);
 
-    mpmcd_tests::check("the matrix itself: factorised", L.factorize(K));
+    mpmcd_tests::check("the matrix itself: factorised",
+                       L.factorize(K,
+                                   mpmcd::BandCholesky::half_bandwidth(K),
+                                   lapack));
+  }
+
+
+  // The two factorisations of a wide band (kd = 105, where LAPACK's dpbtrf
+  // works in blocks) solve alike: x to 1e-12 relative.
+  void
+  test_agreement(std::mt19937 &rng)
+  {
+    SparsityPattern sparsity;
+    make_pattern(30, 25, 2, sparsity);
+    SparseMatrix<double> K(sparsity);
+    fill_spd(K, rng);
+    const unsigned int  kd = mpmcd::BandCholesky::half_bandwidth(K);
+    mpmcd::BandCholesky built_in, lapack;
+    const bool          ok =
+      built_in.factorize(K, kd, false) && lapack.factorize(K, kd, true);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Vector<double>                         f(K.m()), x1, x2;
+    for (auto &v : f)
+      v = u(rng);
+    built_in.vmult(x1, f);
+    lapack.vmult(x2, f);
+    deallog << "n = " << K.m() << ", half bandwidth = " << kd << std::endl;
+    const double linf = x1.linfty_norm();
+    x1 -= x2;
+    mpmcd_tests::check("wide band: built-in and LAPACK solve alike (1e-12)",
+                       ok && x1.linfty_norm() <= 1e-12 * linf);
   }
 } // namespace
 
@@ -192,8 +231,15 @@ main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                 log;
-  std::mt19937                     rng(2718);
-  test_tangent_like(rng);
-  test_diagonal();
-  test_refused(rng);
+  for (const bool lapack : {false, true})
+    {
+      deallog.push(lapack ? "LAPACK" : "built-in");
+      std::mt19937 rng(2718);
+      test_tangent_like(rng, lapack);
+      test_diagonal(lapack);
+      test_refused(rng, lapack);
+      deallog.pop();
+    }
+  std::mt19937 rng(3141);
+  test_agreement(rng);
 }

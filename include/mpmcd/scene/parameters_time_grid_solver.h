@@ -96,6 +96,19 @@ namespace mpmcd
 
 
   /**
+   * The factorisation of a band tangent ('Solver/Band factorisation').
+   */
+  enum class BandFactorisation
+  {
+    /** LAPACK's blocked dpbtrf ("LAPACK"). */
+    lapack,
+    /** mpmcd's own column-by-column code ("built-in"). */
+    built_in
+  };
+
+
+
+  /**
    * The solver of each body's tangent system ('Solver/Linear solver').
    */
   enum class LinearSolver
@@ -152,6 +165,8 @@ namespace mpmcd
     unsigned int max_newton_iterations;
     /** Direct (band Cholesky or UMFPACK), UMFPACK or CG with AMG. */
     LinearSolver linear_solver;
+    /** 'Solver/Band factorisation'. */
+    BandFactorisation band_factorisation;
     /** Relative tolerance of the iterative linear solver. */
     double linear_tolerance;
     /** Every iteration, every step or when needed. */

@@ -29,13 +29,18 @@ namespace mpmcd
 
     /**
      * Factorise @p matrix, of half bandwidth @p kd (half_bandwidth(),
-     * which the caller may have kept with the sparsity pattern). Returns
-     * false, and leaves the object empty, if the matrix is not symmetric to
-     * a relative 1e-12 of its largest entry or not positive definite (the
-     * caller then uses another solver).
+     * which the caller may have kept with the sparsity pattern), by
+     * LAPACK's blocked dpbtrf if @p use_lapack (fast with an optimised
+     * LAPACK such as OpenBLAS, whose bits may depend on the CPU), by the
+     * code of this class otherwise (dpbtf2's algorithm: the same bits on
+     * every machine). Returns false, and leaves the object empty, if the
+     * matrix is not symmetric to a relative 1e-12 of its largest entry or
+     * not positive definite (the caller then uses another solver).
      */
     bool
-    factorize(const SparseMatrix<double> &matrix, const unsigned int kd);
+    factorize(const SparseMatrix<double> &matrix,
+              const unsigned int          kd,
+              const bool                  use_lapack = false);
 
     /** The same, with the half bandwidth computed from @p matrix. */
     bool
@@ -84,6 +89,13 @@ namespace mpmcd
     unsigned int kd = 0;
     /** The factor L in LAPACK lower band storage, (kd + 1) x n. */
     std::vector<double> band;
+
+    /**
+     * Factorise band in place column by column (dpbtf2's algorithm);
+     * false if it is not positive definite.
+     */
+    bool
+    factorize_unblocked();
   };
 } // namespace mpmcd
 
