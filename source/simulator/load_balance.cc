@@ -57,6 +57,14 @@ namespace mpmcd
                         ArrayView<unsigned int>(partition_weights.data(),
                                                 partition_weights.size()));
     repartition();
+    if (parameters.output.progress && initial)
+      pcout << "Partition over "
+            << Utilities::MPI::n_mpi_processes(mpi_communicator)
+            << " ranks by the points: imbalance " << format_number(before)
+            << " -> " << format_number(load_imbalance())
+            << " (the largest rank's cells + 'Load balance/Point weight' x "
+               "points over the mean)"
+            << std::endl;
     if (parameters.output.progress && !initial)
       pcout << "Step " << clock.step()
             << " (t = " << format_number(clock.time())
