@@ -122,6 +122,57 @@ namespace mpmcd
 
 
   template <int dim>
+  std::vector<std::pair<double, double>>
+  BodySystem<dim>::jacobian_ranges() const
+  {
+    using P = PointProperty<dim>;
+    // Per body the smallest det F and the negated largest, reduced by one
+    // minimum; a non-finite determinant counts as an inverted point.
+    const double        huge = std::numeric_limits<double>::max();
+    std::vector<double> local(2 * bodies.size(), huge);
+    for (const auto &particle : particle_handler)
+      {
+        const PointCache<dim> &c = cache[particle.get_local_index()];
+        if (is_rigid(c.body))
+          continue;
+        const BodyField<dim> &field = bodies[c.body].field;
+        const auto            props = particle.get_properties();
+        Tensor<2, dim>        step  = unit_symmetric_tensor<dim>();
+        Tensor<2, dim>        F_old;
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int e = 0; e < dim; ++e)
+            F_old[d][e] = props[P::deformation_gradient + d * dim + e];
+        for (unsigned int v = 0; v < c.n_nodes; ++v)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double u = field.displacement[c.nodes[v] * dim + d];
+              for (unsigned int e = 0; e < dim; ++e)
+                step[d][e] += u * c.gradients[v][e];
+            }
+        const double J        = determinant(step * F_old);
+        double      &smallest = local[2 * c.body];
+        double      &largest  = local[2 * c.body + 1];
+        smallest              = std::isfinite(J) ? std::min(smallest, J) : -1;
+        largest = std::isfinite(J) ? std::min(largest, -J) : largest;
+      }
+    std::vector<double> global(local.size());
+    const int           ierr = MPI_Allreduce(local.data(),
+                                   global.data(),
+                                   local.size(),
+                                   MPI_DOUBLE,
+                                   MPI_MIN,
+                                   mpi_communicator);
+    AssertThrowMPI(ierr);
+    std::vector<std::pair<double, double>> ranges(bodies.size(), {1., 1.});
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      if (global[2 * b] < huge)
+        ranges[b] = {global[2 * b], -global[2 * b + 1]};
+    return ranges;
+  }
+
+
+
+  template <int dim>
   double
   BodySystem<dim>::largest_point_displacement() const
   {

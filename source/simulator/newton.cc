@@ -3,9 +3,49 @@
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace mpmcd
 {
+  namespace
+  {
+    /**
+     * The bound on the volume ratio det F = V / V^0 of a material point:
+     * outside [1 / volume_ratio_bound, volume_ratio_bound] no solid is left
+     * (a tenth of its volume, or ten times it; no law here is meant for
+     * that, and valid scenes stay within [0.6, 1.1]: doc/stability.md).
+     */
+    constexpr double volume_ratio_bound = 10;
+
+    /**
+     * The reason of a step failure for body @p b whose points' volume ratios
+     * would span @p range.
+     */
+    std::string
+    volume_ratio_failure(const unsigned int               b,
+                         const std::pair<double, double> &range)
+    {
+      const std::string what =
+        range.first <= 0 ?
+          "would be inverted (smallest det F = " + format_number(range.first) +
+            ")" :
+        range.first <= 1 / volume_ratio_bound ?
+          "would be crushed to a volume ratio det F = V / V0 of " +
+            format_number(range.first) + ", below " +
+            format_number(1 / volume_ratio_bound) :
+          "would be stretched to a volume ratio det F = V / V0 of " +
+            format_number(range.second) + ", above " +
+            format_number(volume_ratio_bound);
+      return "material points of body " + std::to_string(b) + " " + what +
+             ", which no solid gives (an impact too fast for the material, "
+             "or a step too long). Reduce 'Time/Time step' or set "
+             "'Time/Adaptive = true'.";
+    }
+  } // namespace
+
+
+
   template <int dim>
   void
   Simulator<dim>::solve_newton()
@@ -162,6 +202,17 @@ namespace mpmcd
                 clock.failure(0,
                               "the converged displacement inverts a "
                               "material point. Reduce 'Time/Time step'."));
+
+    // A point that the step would invert, or compress or expand beyond
+    // what a solid can be (doc/stability.md), fails the step here, where it
+    // may still be redone smaller.
+    {
+      const auto ranges = bodies.jacobian_ranges();
+      for (unsigned int b = 0; b < nb; ++b)
+        AssertThrow(ranges[b].first > 1 / volume_ratio_bound &&
+                      ranges[b].second < volume_ratio_bound,
+                    clock.failure(0, volume_ratio_failure(b, ranges[b])));
+    }
 
     // A marker that follows a node of little mass can be flung away while
     // the points barely move; its outline would then be refined without

@@ -278,6 +278,17 @@ namespace mpmcd
     smallest_step_jacobian() const;
 
     /**
+     * Per body, the smallest and the largest det F of its material points
+     * at the end of the step that the current iterate u would give,
+     * F = (I + grad u) F_n, over all ranks (a collective call): the range of
+     * the volume ratio V / V^0 after the step. (1, 1) for a rigid body and
+     * one without points; the smallest is -1 where a determinant is not
+     * finite.
+     */
+    std::vector<std::pair<double, double>>
+    jacobian_ranges() const;
+
+    /**
      * The largest displacement of a material point of a deformable body at
      * the current iterate, over all ranks (infinity if one is not finite).
      */
