@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <tuple>
 
@@ -28,9 +29,26 @@ namespace mpmcd
     // The outlines' segments on buckets of a cell: a gap query looks at the
     // segments within two cells first.
     searches.clear();
+    within_a_cell.assign(nb, false);
     if (nb > 1 || walls.n_walls() > 0)
       for (unsigned int b = 0; b < nb; ++b)
-        searches.emplace_back(bodies.body(b).outline, grid.cell_size());
+        {
+          searches.emplace_back(bodies.body(b).outline, grid.cell_size());
+          const auto &markers = bodies.body(b).outline.markers();
+          if (markers.empty())
+            continue;
+          Point<dim> lo = markers[0], hi = markers[0];
+          for (const auto &x : markers)
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                lo[d] = std::min(lo[d], x[d]);
+                hi[d] = std::max(hi[d], x[d]);
+              }
+          bool small = true;
+          for (unsigned int d = 0; d < dim; ++d)
+            small = small && hi[d] - lo[d] < grid.cell_size();
+          within_a_cell[b] = small;
+        }
     for (unsigned int b = 0; b < nb; ++b)
       for (unsigned int w = 0; w < walls.n_walls(); ++w)
         if (parameters.contact.wall_contacts == WallContacts::outline)
@@ -322,9 +340,17 @@ namespace mpmcd
                 search[a].nearest_crossing(x, n, near_a, radius);
               const double t_b =
                 search[b].nearest_crossing(x, n, near_b, radius);
-              if (!std::isfinite(t_a) || !std::isfinite(t_b))
+              // A body within a cell can lie between the node's line and the
+              // next grid line, missed by the line: then the patch's lines
+              // alone measure the gap, so that bodies that share the node are
+              // not missed. (A larger body is always crossed by the line of
+              // some node it shares: its pairs keep the node's line.)
+              const bool crossed = std::isfinite(t_a) && std::isfinite(t_b);
+              if (!crossed && !((std::isfinite(t_a) || within_a_cell[a]) &&
+                                (std::isfinite(t_b) || within_a_cell[b])))
                 continue;
-              double gap = t_a - t_b;
+              double gap =
+                crossed ? t_a - t_b : std::numeric_limits<double>::infinity();
               // Over the node's patch: the smallest gap on lines a quarter
               // of a cell apart up to +- 'Gap patch' cells along the
               // tangent.
@@ -345,7 +371,8 @@ namespace mpmcd
                           gap = std::min(gap, s_a - s_b);
                       }
                 }
-              if (gap > parameters.contact.activation_distance * h)
+              if (!std::isfinite(gap) ||
+                  gap > parameters.contact.activation_distance * h)
                 continue;
 
               ContactPoint<dim> contact;

@@ -78,6 +78,12 @@ namespace mpmcd
     const BackgroundGrid<dim> &grid;
     /** A bucket index of each body's outline for the gap queries. */
     std::vector<OutlineSearch<dim>> searches;
+    /**
+     * Per body, whether its outline fits in a cell (its bounding box is
+     * narrower than the cell size both ways): such a body can lie between
+     * the grid lines through the nodes it shares with another body.
+     */
+    std::vector<bool> within_a_cell;
   };
 } // namespace mpmcd
 
