@@ -214,32 +214,48 @@ namespace mpmcd
                                                             mpi_communicator));
       }
 
+    // The files rank 0 writes: a failure stops every rank.
     const auto &selected = parameters.output.fields;
+    std::string error;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      {
-        if (selected.count("outlines") > 0)
-          {
-            std::vector<std::vector<Point<dim>>> lines;
-            for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
-              lines.push_back(bodies.body(b).outline.markers());
-            const std::string name =
-              "outlines-" + Utilities::int_to_string(output_index, 5) + ".vtu";
-            write_outlines(dir + "/" + name, lines);
-            outline_records.emplace_back(clock.time(), name);
-            // The outlines are .vtu files in either format.
-            write_pvd(dir + "/outlines.pvd", outline_records);
-          }
-        // The clouds' records only list their .pvtu files ('Output/Format
-        // = vtu').
-        if (!hdf5 && selected.count("particles") > 0)
-          write_pvd(dir + "/particles.pvd", particle_records);
-        if (!hdf5 && selected.count("grid") > 0)
-          write_pvd(dir + "/grid.pvd", grid_records);
-        if (!hdf5 && selected.count("contacts") > 0)
-          write_pvd(dir + "/contacts.pvd", contact_records);
-      }
+      try
+        {
+          if (selected.count("outlines") > 0)
+            {
+              std::vector<std::vector<Point<dim>>> lines;
+              for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
+                lines.push_back(bodies.body(b).outline.markers());
+              const std::string name =
+                "outlines-" + Utilities::int_to_string(output_index, 5) +
+                ".vtu";
+              write_outlines(dir + "/" + name, lines);
+              outline_records.emplace_back(clock.time(), name);
+              // The outlines are .vtu files in either format.
+              write_pvd(dir + "/outlines.pvd", outline_records);
+            }
+          // The clouds' records only list their .pvtu files ('Output/Format
+          // = vtu').
+          if (!hdf5 && selected.count("particles") > 0)
+            write_pvd(dir + "/particles.pvd", particle_records);
+          if (!hdf5 && selected.count("grid") > 0)
+            write_pvd(dir + "/grid.pvd", grid_records);
+          if (!hdf5 && selected.count("contacts") > 0)
+            write_pvd(dir + "/contacts.pvd", contact_records);
+        }
+      catch (const std::exception &e)
+        {
+          error = error_message(e);
+        }
     if (bodies.n_bodies() > 1 && selected.count("bodies") > 0)
-      write_body_table(clock, bodies, contacts);
+      try
+        {
+          write_body_table(clock, bodies, contacts);
+        }
+      catch (const std::exception &e)
+        {
+          error = error_message(e);
+        }
+    assert_written(error, mpi_communicator);
     ++output_index;
   }
 
@@ -301,7 +317,8 @@ namespace mpmcd
             << touching[b].size() << ','
             << (lmin > 0 ? std::sqrt(lmax / lmin) : 0.) << '\n';
       }
-    AssertThrow(out.good(), ExcMessage("Cannot write '" + name.str() + "'."));
+    const std::string error = close_output_file(out, name.str());
+    AssertThrow(error.empty(), ExcMessage(error));
   }
 
 
@@ -312,8 +329,27 @@ namespace mpmcd
                                           const BodySystem<dim> &bodies,
                                           const Walls<dim>      &walls) const
   {
-    if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
-      return;
+    std::string error;
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      try
+        {
+          write_packing_file(clock, bodies, walls);
+        }
+      catch (const std::exception &e)
+        {
+          error = error_message(e);
+        }
+    assert_written(error, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  Postprocessor<dim>::write_packing_file(const TimeStepper     &clock,
+                                         const BodySystem<dim> &bodies,
+                                         const Walls<dim>      &walls) const
+  {
     std::vector<PackedDisk> disks;
     for (unsigned int k = 0; k < bodies.n_bodies(); ++k)
       {
@@ -374,10 +410,7 @@ namespace mpmcd
     comment << "\nradii reduced by at most " << std::setprecision(3)
             << largest_cut << " m so that no two disks and no disk and wall "
             << "overlap";
-    write_packing(parameters.output.directory + "/" +
-                    parameters.packing.output_file,
-                  disks,
-                  comment.str());
+    write_packing(packing_file(), disks, comment.str());
   }
 
 

@@ -5,6 +5,8 @@
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/utility.hpp>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 
@@ -111,22 +113,40 @@ namespace mpmcd
       Utilities::MPI::n_mpi_processes(mpi_communicator);
     const std::string stem = base + "-" + Utilities::int_to_string(index, 5);
 
-    std::ofstream piece(directory + "/" + stem + "." +
-                        Utilities::int_to_string(rank, 4) + ".vtu");
-    this->write_vtu(piece);
-    AssertThrow(piece.good(),
-                ExcMessage("Cannot write to the output directory '" +
-                           directory + "'."));
+    // deal.II's writers fail with a bare ExcIO on a stream that fails: the
+    // stream's state names the file instead.
+    const std::string piece_name =
+      directory + "/" + stem + "." + Utilities::int_to_string(rank, 4) + ".vtu";
+    std::ofstream piece(piece_name);
+    try
+      {
+        this->write_vtu(piece);
+      }
+    catch (const ExceptionBase &)
+      {
+        piece.setstate(std::ios::badbit);
+      }
+    std::string error = close_output_file(piece, piece_name);
 
-    if (rank == 0)
+    if (rank == 0 && error.empty())
       {
         std::vector<std::string> pieces;
         for (unsigned int r = 0; r < n_ranks; ++r)
           pieces.push_back(stem + "." + Utilities::int_to_string(r, 4) +
                            ".vtu");
-        std::ofstream record(directory + "/" + stem + ".pvtu");
-        this->write_pvtu_record(record, pieces);
+        const std::string record_name = directory + "/" + stem + ".pvtu";
+        std::ofstream     record(record_name);
+        try
+          {
+            this->write_pvtu_record(record, pieces);
+          }
+        catch (const ExceptionBase &)
+          {
+            record.setstate(std::ios::badbit);
+          }
+        error = close_output_file(record, record_name);
       }
+    assert_written(error, mpi_communicator);
     return stem + ".pvtu";
   }
 
@@ -272,8 +292,8 @@ namespace mpmcd
         out << b << ' ';
     out << "\n</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n"
         << "</VTKFile>\n";
-    AssertThrow(out.good(),
-                ExcMessage("Cannot write the file '" + filename + "'."));
+    const std::string error = close_output_file(out, filename);
+    AssertThrow(error.empty(), ExcMessage(error));
   }
 
 
@@ -283,7 +303,49 @@ namespace mpmcd
             const std::vector<std::pair<double, std::string>> &records)
   {
     std::ofstream out(filename);
-    DataOutBase::write_pvd_record(out, records);
+    try
+      {
+        DataOutBase::write_pvd_record(out, records);
+      }
+    catch (const ExceptionBase &)
+      {
+        out.setstate(std::ios::badbit);
+      }
+    const std::string error = close_output_file(out, filename);
+    AssertThrow(error.empty(), ExcMessage(error));
+  }
+
+
+
+  std::string
+  close_output_file(std::ofstream &out, const std::string &filename)
+  {
+    errno = 0;
+    if (out.is_open())
+      out.close();
+    if (!out.fail())
+      return "";
+    const int reason = errno;
+    return "Cannot write the output file '" + filename + "'" +
+           (reason != 0 ? " (" + std::string(std::strerror(reason)) + ")" :
+                          std::string()) +
+           ": free space on its disk or choose another 'Output/Directory'.";
+  }
+
+
+
+  void
+  assert_written(const std::string &error, const MPI_Comm mpi_communicator)
+  {
+    const bool failed_here = !error.empty();
+    const bool failed =
+      Utilities::MPI::max(failed_here ? 1 : 0, mpi_communicator) == 1;
+    AssertThrow(!failed,
+                ExcMessage(failed_here ? error :
+                                         "Cannot write an output file on "
+                                         "another rank: free space on its "
+                                         "disk or choose another "
+                                         "'Output/Directory'."));
   }
 
 

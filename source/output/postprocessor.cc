@@ -5,6 +5,7 @@
 #include <mpmcd/contact/contact_solver.h>
 #include <mpmcd/contact/walls.h>
 #include <mpmcd/geometry/overlap.h>
+#include <mpmcd/output/point_output.h>
 #include <mpmcd/output/postprocessor.h>
 #include <mpmcd/time_integration/time_stepper.h>
 
@@ -12,11 +13,15 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <regex>
 #include <sstream>
 
 namespace mpmcd
@@ -64,6 +69,7 @@ namespace mpmcd
   void
   Postprocessor<dim>::rewrite_statistics_file() const
   {
+    std::string error;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         const std::string filename =
@@ -72,8 +78,104 @@ namespace mpmcd
         statistics.write_header(out);
         for (unsigned int r = 0; r < statistics.n_rows(); ++r)
           statistics.write_row(out, r);
-        AssertThrow(out.good(), ExcMessage("Cannot write '" + filename + "'."));
+        error = close_output_file(out, filename);
       }
+    assert_written(error, mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  std::string
+  Postprocessor<dim>::packing_file() const
+  {
+    const std::string &file = parameters.packing.output_file;
+    return std::filesystem::path(file).is_absolute() ?
+             file :
+             parameters.output.directory + "/" + file;
+  }
+
+
+
+  template <int dim>
+  bool
+  Postprocessor<dim>::is_output_file(const std::string &name)
+  {
+    static const std::regex pattern(
+      "parameters\\.prm|statistics\\.csv|checkpoint\\.bin(\\.new)?|"
+      "bodies-[0-9]{5,}\\.csv|"
+      "(particles|grid|contacts|outlines)(\\.pvd|\\.xdmf|-[0-9]{5,}"
+      "(\\.[0-9]{4,})?\\.(vtu|pvtu|h5))");
+    return std::regex_match(name, pattern);
+  }
+
+
+
+  template <int dim>
+  void
+  Postprocessor<dim>::prepare_directory() const
+  {
+    std::string  error;
+    unsigned int n_removed = 0;
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        namespace fs = std::filesystem;
+        // The packing file: written (and removed again) if it does not
+        // exist, opened to append to (nothing written) if it does.
+        if (!parameters.packing.output_file.empty())
+          {
+            const std::string file    = packing_file();
+            const bool        existed = fs::exists(file);
+            errno                     = 0;
+            std::ofstream out(file, std::ios::app);
+            const bool    ok     = out.is_open() && !fs::is_directory(file);
+            const int     reason = errno;
+            out.close();
+            if (!existed && fs::exists(file))
+              fs::remove(file);
+            if (!ok)
+              error =
+                "Parameter 'Packing/Write file': cannot write the "
+                "packing file '" +
+                file + "'" +
+                (reason != 0 ? " (" + std::string(std::strerror(reason)) + ")" :
+                               std::string()) +
+                "; a relative name is in 'Output/Directory', an "
+                "absolute one as it is: its directory must exist and "
+                "be writable.";
+          }
+        // The files of an earlier run (parameters.prm is rewritten).
+        std::error_code failure;
+        if (error.empty())
+          for (const auto &entry :
+               fs::directory_iterator(parameters.output.directory, failure))
+            {
+              const std::string name = entry.path().filename().string();
+              std::error_code   no_packing;
+              const bool        packing =
+                !parameters.packing.output_file.empty() &&
+                fs::equivalent(entry.path(), packing_file(), no_packing);
+              if (name != "parameters.prm" && entry.is_regular_file() &&
+                  (is_output_file(name) || packing))
+                {
+                  fs::remove(entry.path(), failure);
+                  if (failure)
+                    {
+                      error = "Parameter 'Output/Directory': cannot remove "
+                              "the file '" +
+                              parameters.output.directory + "/" + name +
+                              "' of an earlier run (" + failure.message() +
+                              "); remove it or choose another directory.";
+                      break;
+                    }
+                  ++n_removed;
+                }
+            }
+      }
+    assert_written(error, mpi_communicator);
+    if (n_removed > 0)
+      pcout << "Removed " << n_removed << " files of an earlier run from "
+            << parameters.output.directory << "/" << std::endl;
   }
 
 
@@ -264,6 +366,7 @@ namespace mpmcd
                              "'Time/Time step'."));
     statistics.end_row();
 
+    std::string error;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         const std::string filename =
@@ -274,8 +377,9 @@ namespace mpmcd
         if (statistics.n_rows() == 1)
           statistics.write_header(out);
         statistics.write_row(out, statistics.n_rows() - 1);
-        AssertThrow(out.good(), ExcMessage("Cannot write '" + filename + "'."));
+        error = close_output_file(out, filename);
       }
+    assert_written(error, mpi_communicator);
 
     // After the row is written, so that the step that fails is in it.
     check_energy_balance(clock, sums[0] + sums[1]);

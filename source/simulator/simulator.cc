@@ -106,27 +106,19 @@ namespace mpmcd
   void
   Simulator<dim>::prepare_output()
   {
-    const std::string &dir = parameters.output.directory;
-    bool               ok  = true;
+    const std::string &dir     = parameters.output.directory;
+    bool               ok      = true;
+    bool               existed = true;
     std::string        why;
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         std::error_code error;
+        existed = std::filesystem::exists(dir);
         std::filesystem::create_directories(dir, error);
         if (error)
           {
             ok  = false;
             why = error.message();
-          }
-        else
-          {
-            std::ofstream out(dir + "/parameters.prm");
-            prm.print_parameters(out, ParameterHandler::PRM);
-            if (!out.good())
-              {
-                ok  = false;
-                why = "cannot write files there";
-              }
           }
       }
     ok = Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
@@ -134,6 +126,33 @@ namespace mpmcd
                 ExcMessage("Parameter 'Output/Directory': cannot use '" + dir +
                            "' as output directory (" + why +
                            "); it must be a writable directory."));
+    // The packing file checked (a directory this run created is removed
+    // again if it fails), an earlier run's files removed.
+    try
+      {
+        postprocessor.prepare_directory();
+      }
+    catch (const ExceptionBase &)
+      {
+        if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0 && !existed)
+          {
+            std::error_code ignored;
+            std::filesystem::remove(dir, ignored);
+          }
+        throw;
+      }
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        std::ofstream out(dir + "/parameters.prm");
+        prm.print_parameters(out, ParameterHandler::PRM);
+        out.close();
+        ok = !out.fail();
+      }
+    ok = Utilities::MPI::min(ok ? 1 : 0, mpi_communicator) == 1;
+    AssertThrow(ok,
+                ExcMessage("Parameter 'Output/Directory': cannot use '" + dir +
+                           "' as output directory (cannot write files "
+                           "there); it must be a writable directory."));
   }
 
 

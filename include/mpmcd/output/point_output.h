@@ -5,6 +5,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
 
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -107,6 +108,23 @@ namespace mpmcd
   void
   write_pvd(const std::string                                 &filename,
             const std::vector<std::pair<double, std::string>> &records);
+
+  /**
+   * Close @p out, the output file @p filename (flushing what it holds), and
+   * return "" if all of it was written, else the message naming the file
+   * and the reason (a full disk, say).
+   */
+  std::string
+  close_output_file(std::ofstream &out, const std::string &filename);
+
+  /**
+   * Throw on every rank if @p error (this rank's message of a failed
+   * write, "" if none) is not empty on any rank: so that a file that one
+   * rank failed to write stops the run on all of them, without a hang.
+   * Collective.
+   */
+  void
+  assert_written(const std::string &error, const MPI_Comm mpi_communicator);
 } // namespace mpmcd
 
 #endif

@@ -110,12 +110,38 @@ namespace mpmcd
     /**
      * Write the packing at the end of the run ('Packing/Write file'): the
      * outlines as disks, shrunk so that they at most touch each other and
-     * the walls. Rank 0 writes.
+     * the walls. Rank 0 writes; collective.
      */
     void
     write_final_packing(const TimeStepper     &clock,
                         const BodySystem<dim> &bodies,
                         const Walls<dim>      &walls) const;
+
+    /**
+     * The file of 'Packing/Write file': an absolute path as it is, a
+     * relative one relative to the output directory.
+     */
+    std::string
+    packing_file() const;
+
+    /**
+     * Prepare the existing output directory of a new run (not of a resumed
+     * one), before anything is written into it: check that the file of
+     * 'Packing/Write file' can be written (so that the packing is not lost
+     * at the end of the run), then remove the files that an earlier run
+     * wrote there (frames, .pvd/.xdmf records, body tables, statistics,
+     * checkpoint, the packing; see is_output_file()), so that the directory
+     * never mixes two runs. Other files stay. Collective.
+     */
+    void
+    prepare_directory() const;
+
+    /**
+     * Whether @p name, a file name in the output directory, is one that
+     * mpmcd writes there (besides the packing file).
+     */
+    static bool
+    is_output_file(const std::string &name);
 
     /**
      * The one-line progress report ('Output/Progress'), at most once a
@@ -166,6 +192,14 @@ namespace mpmcd
     serialize(Archive &ar, const unsigned int version);
 
   private:
+    /**
+     * The part of write_final_packing() on rank 0.
+     */
+    void
+    write_packing_file(const TimeStepper     &clock,
+                       const BodySystem<dim> &bodies,
+                       const Walls<dim>      &walls) const;
+
     /**
      * Update the energy balance with the step just taken (@p clock after
      * it): @p energy the bodies' kinetic plus strain energy, @p mass_moment
