@@ -108,9 +108,8 @@ main(int argc, char **argv)
                        a.out.find("would be crushed") != std::string::npos);
 
   deallog << "1 m/s" << std::endl;
-  const Result ok =
-    run("crush.prm --set 'Bodies/Body 0/Velocity=1,0' --set "
-        "'Bodies/Body 1/Velocity=-1,0'");
+  const Result ok = run("crush.prm --set 'Bodies/Body 0/Velocity=1,0' --set "
+                        "'Bodies/Body 1/Velocity=-1,0'");
   mpmcd_tests::check("exit status 0, no error",
                      ok.status == 0 && ok.err.empty());
 }
