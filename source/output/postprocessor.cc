@@ -151,12 +151,8 @@ namespace mpmcd
                fs::directory_iterator(parameters.output.directory, failure))
             {
               const std::string name = entry.path().filename().string();
-              std::error_code   no_packing;
-              const bool        packing =
-                !parameters.packing.output_file.empty() &&
-                fs::equivalent(entry.path(), packing_file(), no_packing);
               if (name != "parameters.prm" && entry.is_regular_file() &&
-                  (is_output_file(name) || packing))
+                  is_output_file(name))
                 {
                   fs::remove(entry.path(), failure);
                   if (failure)

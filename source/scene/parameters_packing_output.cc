@@ -71,7 +71,8 @@ namespace mpmcd
         "Write file",
         "",
         Patterns::Anything(),
-        "File name, in the output directory, that the packing at the end of "
+        "File name, relative to the output directory unless absolute "
+        "(checked before the first step), that the packing at the end of "
         "the run is written to (one disk a line 'x y r': the centroid of "
         "each body's outline and the radius of a disk of its area), to be "
         "read by another scene with Source = file; empty: none.");

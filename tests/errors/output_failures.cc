@@ -5,8 +5,8 @@
 // parameter; an earlier output directory left as it was) and an absolute
 // path is honoured. A new run into the directory of an earlier one first
 // removes that run's files (frames, records, body tables, statistics,
-// checkpoint, its own packing file), so that the directory never mixes
-// two runs; other files stay.
+// checkpoint), so that the directory never mixes two runs; other files
+// stay, a packing file too.
 
 #include "error_test.h"
 
@@ -102,8 +102,8 @@ main(int argc, char **argv)
                        names.count("outlines-00002.vtu") == 0 &&
                        names.count("bodies-00002.csv") == 0 &&
                        names.count("checkpoint.bin") == 0);
-  // A packing is named by the scene and may be another scene's input: only
-  // the new run's own 'Packing/Write file' is removed.
+  // A packing is named by the scene and may be another scene's input: it
+  // stays (a run that writes one replaces it at its end).
   mpmcd_tests::check("the user's file and the packing of another name stay",
                      read_file("out/notes.txt") == "the user's notes\n" &&
                        names.count("p.txt") == 1);

@@ -130,15 +130,16 @@ namespace mpmcd
      * 'Packing/Write file' can be written (so that the packing is not lost
      * at the end of the run), then remove the files that an earlier run
      * wrote there (frames, .pvd/.xdmf records, body tables, statistics,
-     * checkpoint, the packing; see is_output_file()), so that the directory
-     * never mixes two runs. Other files stay. Collective.
+     * checkpoint; see is_output_file()), so that the directory never mixes
+     * two runs. Other files stay, a packing file too (it may be another
+     * scene's input; the run replaces it at its end). Collective.
      */
     void
     prepare_directory() const;
 
     /**
      * Whether @p name, a file name in the output directory, is one that
-     * mpmcd writes there (besides the packing file).
+     * mpmcd writes there (besides 'Packing/Write file').
      */
     static bool
     is_output_file(const std::string &name);
