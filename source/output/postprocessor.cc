@@ -113,7 +113,7 @@ namespace mpmcd
 
   template <int dim>
   void
-  Postprocessor<dim>::prepare_directory() const
+  Postprocessor<dim>::prepare_directory(const bool remove_earlier_run) const
   {
     std::string  error;
     unsigned int n_removed = 0;
@@ -146,7 +146,7 @@ namespace mpmcd
           }
         // The files of an earlier run (parameters.prm is rewritten).
         std::error_code failure;
-        if (error.empty())
+        if (error.empty() && remove_earlier_run)
           for (const auto &entry :
                fs::directory_iterator(parameters.output.directory, failure))
             {

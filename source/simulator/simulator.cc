@@ -127,10 +127,11 @@ namespace mpmcd
                            "' as output directory (" + why +
                            "); it must be a writable directory."));
     // The packing file checked (a directory this run created is removed
-    // again if it fails), an earlier run's files removed.
+    // again if it fails), an earlier run's files removed, unless resuming
+    // (then the output goes on from the checkpoint's step).
     try
       {
-        postprocessor.prepare_directory();
+        postprocessor.prepare_directory(clock.step() == 0);
       }
     catch (const ExceptionBase &)
       {

@@ -6,7 +6,7 @@
 // path is honoured. A new run into the directory of an earlier one first
 // removes that run's files (frames, records, body tables, statistics,
 // checkpoint), so that the directory never mixes two runs; other files
-// stay, a packing file too.
+// stay, a packing file too; --resume keeps them all.
 
 #include "error_test.h"
 
@@ -109,4 +109,17 @@ main(int argc, char **argv)
                        names.count("p.txt") == 1);
   mpmcd_tests::check("statistics.csv holds steps 0 and 1",
                      lines(read_file("out/statistics.csv")).size() == 3);
+
+  deallog << "--resume keeps the directory" << std::endl;
+  std::filesystem::remove_all("out");
+  r = run("good.prm --set Output/Interval=1 --set Checkpoint/Interval=2 "
+          "--set 'Time/End time=2e-7'");
+  r = run("good.prm --set Output/Interval=1 --set Checkpoint/Interval=2 "
+          "--resume out");
+  mpmcd_tests::check("it resumes, removes nothing: frames 0 to 2 and the new 3",
+                     r.status == 0 && r.err.empty() &&
+                       r.out.find("Removed ") == std::string::npos &&
+                       std::filesystem::exists("out/particles-00000.pvtu") &&
+                       std::filesystem::exists("out/particles-00003.pvtu") &&
+                       lines(read_file("out/statistics.csv")).size() == 5);
 }

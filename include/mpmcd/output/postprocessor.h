@@ -125,17 +125,18 @@ namespace mpmcd
     packing_file() const;
 
     /**
-     * Prepare the existing output directory of a new run (not of a resumed
-     * one), before anything is written into it: check that the file of
-     * 'Packing/Write file' can be written (so that the packing is not lost
-     * at the end of the run), then remove the files that an earlier run
+     * Prepare the existing output directory before anything is written
+     * into it: check that the file of 'Packing/Write file' can be written
+     * (so that the packing is not lost at the end of the run), then, if
+     * @p remove_earlier_run (a new run, not a resumed one), remove the
+     * files that an earlier run
      * wrote there (frames, .pvd/.xdmf records, body tables, statistics,
      * checkpoint; see is_output_file()), so that the directory never mixes
      * two runs. Other files stay, a packing file too (it may be another
      * scene's input; the run replaces it at its end). Collective.
      */
     void
-    prepare_directory() const;
+    prepare_directory(const bool remove_earlier_run) const;
 
     /**
      * Whether @p name, a file name in the output directory, is one that
