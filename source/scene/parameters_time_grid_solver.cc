@@ -263,18 +263,20 @@ namespace mpmcd
         "gradients with Trilinos ML algebraic multigrid).");
       prm.declare_entry(
         "Band factorisation",
-        "LAPACK",
+        "built-in",
         Patterns::Selection("LAPACK|built-in"),
-        "How 'Linear solver = direct' factorises a band tangent: 'LAPACK' "
-        "(the blocked dpbtrf of the LAPACK that the system provides; "
-        "scripts/setup installs OpenBLAS, on which it was 4.6 to 8.6 times "
-        "faster than 'built-in' for the bodies' band matrices) or "
-        "'built-in' (mpmcd's own code of LAPACK's unblocked dpbtf2, about "
-        "as fast as the reference LAPACK's dpbtrf; its bits are the same on "
-        "every CPU and with any LAPACK, while OpenBLAS chooses its kernels "
-        "by the CPU, so that its last bits may differ between machines). "
-        "The two agree to rounding (about 1e-12 relative in a scene's "
-        "statistics).");
+        "How 'Linear solver = direct' factorises a band tangent: 'built-in' "
+        "(mpmcd's own code of LAPACK's unblocked dpbtf2; its bits are the "
+        "same on every CPU and with any LAPACK) or 'LAPACK' (the blocked "
+        "dpbtrf of the LAPACK that the system provides; scripts/setup "
+        "installs OpenBLAS, on which the Hertz scene's assembly and "
+        "factorisation took 0.57 times as long, the whole run 0.77 times the "
+        "CPU time; OpenBLAS chooses its kernels by the CPU, so that the last "
+        "bits may differ between machines). The two agree to rounding, but "
+        "rounding can decide a contact's state: the rolling disk of "
+        "tests/rolling/inclined_wall at xi = 0.05 lifts off the incline by "
+        "1.02e-3 R with 'LAPACK' and 6.8e-4 R with 'built-in' over 0.01 s, "
+        "which is why 'built-in' stays the default for now.");
       prm.declare_entry(
         "Tangent update",
         "every iteration",
