@@ -35,11 +35,22 @@ deal_ii_setup_target(mpmcd_library)
 # the LAPACK that Debian's alternatives select (OpenBLAS after scripts/setup).
 find_package(LAPACK REQUIRED)
 target_link_libraries(mpmcd_library ${LAPACK_LIBRARIES})
+# SuiteSparse's CHOLMOD (SparseCholesky), which deal.II 9.4 does not wrap;
+# Debian's deal.II brings SuiteSparse.
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_link_libraries(mpmcd_library ${CHOLMOD_LIBRARY})
 
 add_executable(mpmcd ${CMAKE_SOURCE_DIR}/source/main.cc)
 target_compile_options(mpmcd PRIVATE -Wall -Wextra)
 deal_ii_setup_target(mpmcd)
 target_link_libraries(mpmcd mpmcd_library)
+
+# The benchmark of the factorisations of a body's tangent (built on demand by
+# tests/performance/bench_factorisation.py).
+add_executable(mpmcd_bench_factorisation EXCLUDE_FROM_ALL
+               ${CMAKE_SOURCE_DIR}/tests/performance/factorisation.cc)
+deal_ii_setup_target(mpmcd_bench_factorisation)
+target_link_libraries(mpmcd_bench_factorisation mpmcd_library)
 
 # The test suite, in deal.II's style: tests/<category>/<name>.cc or .prm with
 # a <name>.output (and .mpirun=2.output variants), compared by numdiff.

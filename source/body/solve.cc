@@ -41,6 +41,8 @@ namespace mpmcd
 
     if (field.band)
       field.band->vmult(x, f);
+    else if (field.cholmod)
+      field.cholmod->vmult(x, f);
     else if (field.direct)
       field.direct->vmult(x, f);
     else
@@ -236,23 +238,27 @@ namespace mpmcd
                                     const std::vector<Vector<double>> &h,
                                     double *values) const
   {
-    // With a Cholesky factor K = L L^T, G = (L^{-1} H)^T (L^{-1} H): one
-    // forward solve per direction. Otherwise h_i . K^{-1} h_j.
-    const unsigned int          m    = h.size();
-    const unsigned int          nd   = bodies[b].field.dofs.n_dofs();
-    const BandCholesky         *band = bodies[b].field.band.get();
+    // With a Cholesky factor K = L L^T (CHOLMOD's: P K P^T = L L^T),
+    // G = (L^{-1} P H)^T (L^{-1} P H): one forward solve per direction.
+    // Otherwise h_i . K^{-1} h_j.
+    const unsigned int          m       = h.size();
+    const unsigned int          nd      = bodies[b].field.dofs.n_dofs();
+    const BandCholesky         *band    = bodies[b].field.band.get();
+    const SparseCholesky       *cholmod = bodies[b].field.cholmod.get();
     std::vector<Vector<double>> x(m);
     std::vector<unsigned int>   first(m, 0);
     for (unsigned int j = 0; j < m; ++j)
       if (band != nullptr)
         first[j] = band->forward_solve(x[j], h[j]);
+      else if (cholmod != nullptr)
+        cholmod->forward_solve(x[j], h[j]);
       else
         solve_linear(b, h[j], x[j]);
     for (unsigned int j = 0; j < m; ++j)
       for (unsigned int i = 0; i < m; ++i)
         {
           double value = 0;
-          if (band != nullptr)
+          if (band != nullptr || cholmod != nullptr)
             {
               if (i < j)
                 value = values[j * m + i];

@@ -194,6 +194,7 @@ namespace mpmcd
           continue;
         ++n_renewed;
         field.band.reset();
+        field.cholmod.reset();
         field.direct.reset();
         field.amg.reset();
         field.amg_matrix.reset();
@@ -241,15 +242,14 @@ namespace mpmcd
           ;
         else if (parameters.solver.linear_solver != LinearSolver::cg_amg)
           {
-            // A band Cholesky for a symmetric positive definite tangent
-            // while its cost n kd^2 stays below about a second; sparse LU
-            // otherwise. (With Debian's reference BLAS, UMFPACK was slower
-            // at every size measured, up to 10686 dofs: 1.9x in the
-            // factorisation, 18x in the contact compliance's solves.)
-            const double n  = field.dofs.n_dofs();
-            const double kd = field.half_bandwidth;
-            if (parameters.solver.linear_solver == LinearSolver::direct &&
-                n * (kd + 1) * (kd + 1) <= 2e9)
+            // For a symmetric positive definite tangent a band Cholesky
+            // while n kd^2 <= 4e8, CHOLMOD above, where it factorises as
+            // fast and solves faster (tests/performance/factorisation.cc);
+            // sparse LU otherwise.
+            const double n    = field.dofs.n_dofs();
+            const double kd   = field.half_bandwidth;
+            const bool   band = n * (kd + 1) * (kd + 1) <= 4e8;
+            if (parameters.solver.linear_solver == LinearSolver::direct && band)
               {
                 field.band = std::make_unique<BandCholesky>();
                 if (!field.band->factorize(
@@ -259,7 +259,14 @@ namespace mpmcd
                         BandFactorisation::lapack))
                   field.band.reset();
               }
-            if (!field.band)
+            if (parameters.solver.linear_solver == LinearSolver::direct &&
+                !band)
+              {
+                field.cholmod = std::make_unique<SparseCholesky>();
+                if (!field.cholmod->factorize(*field.matrix))
+                  field.cholmod.reset();
+              }
+            if (!field.band && !field.cholmod)
               {
                 field.direct = std::make_unique<SparseDirectUMFPACK>();
                 field.direct->initialize(*field.matrix);

@@ -119,6 +119,7 @@ namespace mpmcd
           continue;
         field.factorised = is_rigid(b);
         field.band.reset();
+        field.cholmod.reset();
         field.direct.reset();
         field.amg.reset();
         field.amg_matrix.reset();

@@ -257,10 +257,13 @@ namespace mpmcd
         Patterns::Selection("direct|umfpack|cg-amg"),
         "Solver for each body's tangent system, on the rank that owns the "
         "body: 'direct' (a factorisation, reused for the contact compliance's "
-        "solves: band Cholesky in the grid's node order where the band is "
-        "narrow and the tangent positive definite, UMFPACK sparse LU "
-        "otherwise), 'umfpack' (always UMFPACK) or 'cg-amg' (conjugate "
-        "gradients with Trilinos ML algebraic multigrid).");
+        "solves: for a symmetric positive definite tangent a band Cholesky "
+        "in the grid's node order where n kd^2 <= 4e8 for n dofs and half "
+        "bandwidth kd (below about 6000 dofs), CHOLMOD's sparse Cholesky "
+        "above, where it factorises as fast and solves 1.7 to 3.5 times "
+        "faster (doc/benchmarks.md, factorisation); UMFPACK sparse LU for "
+        "any other tangent), 'umfpack' (always UMFPACK) or 'cg-amg' "
+        "(conjugate gradients with Trilinos ML algebraic multigrid).");
       prm.declare_entry(
         "Band factorisation",
         "built-in",

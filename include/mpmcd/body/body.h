@@ -5,6 +5,7 @@
 #include <mpmcd/geometry/outline.h>
 #include <mpmcd/grid/background_grid.h>
 #include <mpmcd/time_integration/band_cholesky.h>
+#include <mpmcd/time_integration/sparse_cholesky.h>
 
 #include <deal.II/base/tensor.h>
 
@@ -72,6 +73,11 @@ namespace mpmcd
      * is narrow), on the owner rank.
      */
     std::unique_ptr<BandCholesky> band;
+    /**
+     * Sparse Cholesky factorisation of the tangent ('direct' where the band
+     * is wide), on the owner rank.
+     */
+    std::unique_ptr<SparseCholesky> cholmod;
     /** Sparse LU factorisation of the tangent (otherwise), on the owner. */
     std::unique_ptr<SparseDirectUMFPACK> direct;
     /** Serial copy of the tangent for the AMG preconditioner (cg-amg). */
