@@ -2,6 +2,7 @@
 #include <mpmcd/simulator.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <cstdlib>
@@ -13,6 +14,7 @@ namespace
 {
   const char *usage =
     "Usage: mpmcd FILE.prm [--set Section/Parameter=value]... [--resume DIR]\n"
+    "                      [--threads N]\n"
     "       mpmcd --print-parameters [prm|json]\n"
     "       mpmcd --help\n"
     "\n"
@@ -22,7 +24,12 @@ namespace
     "e.g. --set \"Time/Time step=1e-6\". --print-parameters prints every\n"
     "parameter with its documentation and default value. --resume DIR\n"
     "continues the run whose checkpoint (see 'Checkpoint/Interval') is in\n"
-    "the output directory DIR, on any number of ranks.\n";
+    "the output directory DIR, on any number of ranks.\n"
+    "--threads N runs the bodies' work on N threads per MPI rank; without\n"
+    "it, the cores of the node divided among its ranks (mpirun -np 2 on 2\n"
+    "cores: one each). The environment variable DEAL_II_NUM_THREADS caps\n"
+    "either. The results do not depend on the number of threads, to the\n"
+    "bit.\n";
 }
 
 
@@ -35,8 +42,11 @@ main(int argc, char *argv[])
   // (about 0.2 s of every run); nothing here needs it. (Without effect under
   // mpirun and for other MPI libraries; a value set by the user is kept.)
   setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const bool                               root =
+  // The threads per rank: the node's cores divided among its ranks (capped
+  // by DEAL_II_NUM_THREADS), unless --threads says otherwise.
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(
+    argc, argv, dealii::numbers::invalid_unsigned_int);
+  const bool root =
     dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
 
   try
@@ -80,6 +90,25 @@ main(int argc, char *argv[])
                                              "directory of the run to "
                                              "continue."));
               resume = argv[++i];
+            }
+          else if (arg == "--threads")
+            {
+              const std::string value = i + 1 < argc ? argv[++i] : "";
+              std::size_t       end   = 0;
+              int               n     = 0;
+              try
+                {
+                  n = std::stoi(value, &end);
+                }
+              catch (const std::exception &)
+                {
+                  end = 0;
+                }
+              AssertThrow(!value.empty() && end == value.size() && n >= 1,
+                          dealii::ExcMessage("--threads needs a number of "
+                                             "threads of at least 1, not '" +
+                                             value + "'."));
+              dealii::MultithreadInfo::set_thread_limit(n);
             }
           else if (arg == "--set")
             {

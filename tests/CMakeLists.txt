@@ -1,6 +1,7 @@
 # Each category is a folder with <name>.cc or <name>.prm tests and their
 # <name>.output files, picked up by deal.II's DEAL_II_PICKUP_TESTS(); its
-# CMakeLists.txt then calls mpmcd_lock_test_variants().
+# CMakeLists.txt then calls mpmcd_lock_test_variants(), which also runs
+# every test on one thread per rank unless it asks for more.
 
 # The variants of one test (<name>.release, <name>.mpirun=2.release) build
 # the same executable: never run them at the same time, or two builds of one
@@ -10,13 +11,28 @@
 function(mpmcd_lock_test_variants)
   get_property(_tests DIRECTORY PROPERTY TESTS)
   foreach(_test ${_tests})
-    string(REGEX REPLACE "\\.(mpirun=[0-9]+\\.)?(release|debug)$" "" _base
-                         "${_test}")
+    string(REGEX REPLACE
+           "\\.(mpirun=[0-9]+\\.)?(threads=[0-9]+\\.)?(release|debug)$" ""
+           _base "${_test}")
     set_tests_properties(${_test} PROPERTIES RESOURCE_LOCK "${_base}")
     # A test on N ranks takes N of ctest's -j slots: ranks that share a core
     # with another test wait for each other at every collective operation.
+    set(_ranks 1)
     if("${_test}" MATCHES "\\.mpirun=([0-9]+)\\.")
-      set_tests_properties(${_test} PROPERTIES PROCESSORS ${CMAKE_MATCH_1})
+      set(_ranks ${CMAKE_MATCH_1})
+    endif()
+    # One thread per rank (mpmcd, and a test's own MPI_InitFinalize, would
+    # otherwise take the node's cores), unless the test asks for more with
+    # <name>[.mpirun=N].threads=T.output: then T, and ranks x T slots.
+    set(_threads 1)
+    if("${_test}" MATCHES "\\.threads=([0-9]+)\\.")
+      set(_threads ${CMAKE_MATCH_1})
+    endif()
+    math(EXPR _slots "${_ranks} * ${_threads}")
+    set_tests_properties(${_test} PROPERTIES
+      ENVIRONMENT "DEAL_II_NUM_THREADS=${_threads}")
+    if(_slots GREATER 1)
+      set_tests_properties(${_test} PROPERTIES PROCESSORS ${_slots})
     endif()
   endforeach()
 endfunction()

@@ -1,5 +1,7 @@
 #include <mpmcd/base/utilities.h>
 
+#include <deal.II/base/parallel.h>
+
 #include <cctype>
 #include <iomanip>
 #include <sstream>
@@ -46,5 +48,15 @@ namespace mpmcd
     std::ostringstream out;
     out << std::setprecision(6) << x;
     return out.str();
+  }
+
+
+  void
+  make_vector_operations_serial()
+  {
+    // A vector goes parallel from 4 times this size on; 2^29 keeps that
+    // product within an unsigned int.
+    dealii::internal::VectorImplementation::minimum_parallel_grain_size = 1u
+                                                                          << 29;
   }
 } // namespace mpmcd

@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/body/body_system.h>
 #include <mpmcd/time_integration/newmark.h>
 
@@ -17,7 +18,10 @@ namespace mpmcd
     , particle_handler(grid.get_triangulation(),
                        grid.get_mapping(),
                        PointProperty<dim>::n_properties)
-  {}
+    , this_rank(Utilities::MPI::this_mpi_process(mpi_communicator))
+  {
+    make_vector_operations_serial();
+  }
 
 
 

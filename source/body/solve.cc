@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/body/body_system.h>
 #include <mpmcd/contact/contact_set.h>
 #include <mpmcd/time_integration/newmark.h>
@@ -13,6 +14,15 @@
 
 namespace mpmcd
 {
+  template <int dim>
+  bool
+  BodySystem<dim>::solves_on_threads() const
+  {
+    return parameters.solver.linear_solver != LinearSolver::cg_amg;
+  }
+
+
+
   template <int dim>
   void
   BodySystem<dim>::solve_linear(const unsigned int    b,
@@ -36,7 +46,7 @@ namespace mpmcd
         rigid_to_nodes(b, q, x);
         return;
       }
-    if (bodies[b].owner != Utilities::MPI::this_mpi_process(mpi_communicator))
+    if (bodies[b].owner != this_rank)
       return;
 
     if (field.band)
@@ -84,8 +94,10 @@ namespace mpmcd
   {
     const double                dt = clock.step_size();
     std::vector<Vector<double>> v(f.size());
-    for (unsigned int b = 0; b < f.size(); ++b)
-      solve_linear(b, f[b], v[b]);
+    for_each_index(
+      f.size(),
+      [&](const unsigned int b) { solve_linear(b, f[b], v[b]); },
+      solves_on_threads());
     reduce_over_owners(v);
     for (auto &vb : v)
       vb *= Newmark::velocity_factor(dt);
@@ -98,24 +110,32 @@ namespace mpmcd
   double
   BodySystem<dim>::smallest_step_jacobian() const
   {
+    // Per body (a non-finite determinant counts as -1), then the smallest.
+    std::vector<double> smallest(bodies.size(),
+                                 std::numeric_limits<double>::max());
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      if (is_rigid(b))
+        return;
+      const BodyField<dim> &field = bodies[b].field;
+      double               &J     = smallest[b];
+      for (const unsigned int p : body_points[b])
+        {
+          const PointCache<dim> &c = cache[p];
+          Tensor<2, dim>         F = unit_symmetric_tensor<dim>();
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const double u = field.displacement[c.nodes[v] * dim + d];
+                for (unsigned int e = 0; e < dim; ++e)
+                  F[d][e] += u * c.gradients[v][e];
+              }
+          const double det = determinant(F);
+          J                = std::isfinite(det) ? std::min(J, det) : -1;
+        }
+    });
     double J = std::numeric_limits<double>::max();
-    for (const auto &particle : particle_handler)
-      {
-        const PointCache<dim> &c = cache[particle.get_local_index()];
-        if (is_rigid(c.body))
-          continue;
-        const BodyField<dim> &field = bodies[c.body].field;
-        Tensor<2, dim>        F     = unit_symmetric_tensor<dim>();
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              const double u = field.displacement[c.nodes[v] * dim + d];
-              for (unsigned int e = 0; e < dim; ++e)
-                F[d][e] += u * c.gradients[v][e];
-            }
-        const double det = determinant(F);
-        J                = std::isfinite(det) ? std::min(J, det) : -1;
-      }
+    for (const double x : smallest)
+      J = std::min(J, x);
     return Utilities::MPI::min(J, mpi_communicator);
   }
 
@@ -130,31 +150,34 @@ namespace mpmcd
     // minimum; a non-finite determinant counts as an inverted point.
     const double        huge = std::numeric_limits<double>::max();
     std::vector<double> local(2 * bodies.size(), huge);
-    for (const auto &particle : particle_handler)
-      {
-        const PointCache<dim> &c = cache[particle.get_local_index()];
-        if (is_rigid(c.body))
-          continue;
-        const BodyField<dim> &field = bodies[c.body].field;
-        const auto            props = particle.get_properties();
-        Tensor<2, dim>        step  = unit_symmetric_tensor<dim>();
-        Tensor<2, dim>        F_old;
-        for (unsigned int d = 0; d < dim; ++d)
-          for (unsigned int e = 0; e < dim; ++e)
-            F_old[d][e] = props[P::deformation_gradient + d * dim + e];
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
+    auto               &pool = particle_handler.get_property_pool();
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      if (is_rigid(b))
+        return;
+      const BodyField<dim> &field    = bodies[b].field;
+      double               &smallest = local[2 * b];
+      double               &largest  = local[2 * b + 1];
+      for (const unsigned int p : body_points[b])
+        {
+          const PointCache<dim> &c     = cache[p];
+          const auto             props = pool.get_properties(p);
+          Tensor<2, dim>         step  = unit_symmetric_tensor<dim>();
+          Tensor<2, dim>         F_old;
           for (unsigned int d = 0; d < dim; ++d)
-            {
-              const double u = field.displacement[c.nodes[v] * dim + d];
-              for (unsigned int e = 0; e < dim; ++e)
-                step[d][e] += u * c.gradients[v][e];
-            }
-        const double J        = determinant(step * F_old);
-        double      &smallest = local[2 * c.body];
-        double      &largest  = local[2 * c.body + 1];
-        smallest              = std::isfinite(J) ? std::min(smallest, J) : -1;
-        largest = std::isfinite(J) ? std::min(largest, -J) : largest;
-      }
+            for (unsigned int e = 0; e < dim; ++e)
+              F_old[d][e] = props[P::deformation_gradient + d * dim + e];
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const double u = field.displacement[c.nodes[v] * dim + d];
+                for (unsigned int e = 0; e < dim; ++e)
+                  step[d][e] += u * c.gradients[v][e];
+              }
+          const double J = determinant(step * F_old);
+          smallest       = std::isfinite(J) ? std::min(smallest, J) : -1;
+          largest        = std::isfinite(J) ? std::min(largest, -J) : largest;
+        }
+    });
     std::vector<double> global(local.size());
     const int           ierr = MPI_Allreduce(local.data(),
                                    global.data(),
@@ -176,21 +199,30 @@ namespace mpmcd
   double
   BodySystem<dim>::largest_point_displacement() const
   {
+    // Per body, then the largest (infinity stays: the order does not
+    // matter).
+    std::vector<double> per_body(bodies.size(), 0.);
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      if (is_rigid(b))
+        return;
+      const BodyField<dim> &field   = bodies[b].field;
+      double               &largest = per_body[b];
+      for (const unsigned int p : body_points[b])
+        {
+          const PointCache<dim> &c = cache[p];
+          Tensor<1, dim>         u;
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
+            for (unsigned int d = 0; d < dim; ++d)
+              u[d] += c.values[v] * field.displacement[c.nodes[v] * dim + d];
+          const double norm = u.norm();
+          largest           = std::isfinite(norm) ?
+                                std::max(largest, norm) :
+                                std::numeric_limits<double>::infinity();
+        }
+    });
     double largest = 0;
-    for (const auto &particle : particle_handler)
-      {
-        const PointCache<dim> &c = cache[particle.get_local_index()];
-        if (is_rigid(c.body))
-          continue;
-        const BodyField<dim> &field = bodies[c.body].field;
-        Tensor<1, dim>        u;
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
-          for (unsigned int d = 0; d < dim; ++d)
-            u[d] += c.values[v] * field.displacement[c.nodes[v] * dim + d];
-        const double norm = u.norm();
-        largest           = std::isfinite(norm) ? std::max(largest, norm) :
-                                                  std::numeric_limits<double>::infinity();
-      }
+    for (const double x : per_body)
+      largest = std::max(largest, x);
     return Utilities::MPI::max(largest, mpi_communicator);
   }
 
@@ -201,30 +233,34 @@ namespace mpmcd
   BodySystem<dim>::compute_marker_moves()
   {
     // The outlines are moved on every rank alike: no exchange.
-    std::pair<unsigned int, double>              largest(0, 0.);
-    std::vector<std::pair<unsigned int, double>> weights;
+    // The moves body by body on threads, the largest in one pass after.
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      bodies[b].marker_moves.clear();
+      if (is_rigid(b) || bodies[b].outline.has_anchors())
+        return;
+      std::vector<std::pair<unsigned int, double>> weights;
+      const Vector<double> &u = bodies[b].field.displacement;
+      for (const auto &marker : bodies[b].outline.markers())
+        {
+          interpolation_weights(b, marker, weights);
+          Tensor<1, dim> v;
+          for (const auto &[k, w] : weights)
+            for (unsigned int d = 0; d < dim; ++d)
+              v[d] += w * u[k * dim + d];
+          bodies[b].marker_moves.push_back(v);
+        }
+    });
+    std::pair<unsigned int, double> largest(0, 0.);
     for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
-        bodies[b].marker_moves.clear();
-        if (is_rigid(b) || bodies[b].outline.has_anchors())
-          continue;
-        const Vector<double> &u = bodies[b].field.displacement;
-        for (const auto &marker : bodies[b].outline.markers())
-          {
-            interpolation_weights(b, marker, weights);
-            Tensor<1, dim> v;
-            for (const auto &[k, w] : weights)
-              for (unsigned int d = 0; d < dim; ++d)
-                v[d] += w * u[k * dim + d];
-            bodies[b].marker_moves.push_back(v);
-            const double norm = v.norm();
-            if (!(norm <= largest.second))
-              largest = {b,
-                         std::isfinite(norm) ?
-                           norm :
-                           std::numeric_limits<double>::infinity()};
-          }
-      }
+      for (const auto &v : bodies[b].marker_moves)
+        {
+          const double norm = v.norm();
+          if (!(norm <= largest.second))
+            largest = {b,
+                       std::isfinite(norm) ?
+                         norm :
+                         std::numeric_limits<double>::infinity()};
+        }
     return largest;
   }
 
@@ -357,18 +393,17 @@ namespace mpmcd
                                   const Vector<double>  &impulses)
   {
     // The impulses change the nodal velocities at the start of the step.
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
-        if (is_rigid(b))
-          continue;
-        BodyField<dim> &field = bodies[b].field;
-        Vector<double>  nodal;
-        contacts.nodal_forces(b, field.dofs.n_dofs(), impulses, nodal);
-        for (unsigned int i = 0; i < nodal.size(); ++i)
-          if (field.mass[i] > 0)
-            field.impulse_velocity[i] = nodal[i] / field.mass[i];
-        field.velocity += field.impulse_velocity;
-      }
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      if (is_rigid(b))
+        return;
+      BodyField<dim> &field = bodies[b].field;
+      Vector<double>  nodal;
+      contacts.nodal_forces(b, field.dofs.n_dofs(), impulses, nodal);
+      for (unsigned int i = 0; i < nodal.size(); ++i)
+        if (field.mass[i] > 0)
+          field.impulse_velocity[i] = nodal[i] / field.mass[i];
+      field.velocity += field.impulse_velocity;
+    });
     apply_rigid_impulses(contacts, impulses);
   }
 
@@ -378,8 +413,12 @@ namespace mpmcd
   void
   BodySystem<dim>::solve_free(std::vector<Vector<double>> &free_increment) const
   {
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      solve_linear(b, bodies[b].field.residual, free_increment[b]);
+    for_each_index(
+      bodies.size(),
+      [&](const unsigned int b) {
+        solve_linear(b, bodies[b].field.residual, free_increment[b]);
+      },
+      solves_on_threads());
     reduce_over_owners(free_increment);
   }
 
@@ -392,16 +431,14 @@ namespace mpmcd
   {
     const double                dt = clock.step_size();
     std::vector<Vector<double>> v(bodies.size());
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
-        const BodyField<dim> &field = bodies[b].field;
-        v[b].reinit(field.displacement.size());
-        for (unsigned int i = 0; i < v[b].size(); ++i)
-          v[b][i] =
-            Newmark::end_velocity(dt,
-                                  field.displacement[i] + increment[b][i],
-                                  field.velocity[i]);
-      }
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      const BodyField<dim> &field = bodies[b].field;
+      v[b].reinit(field.displacement.size());
+      for (unsigned int i = 0; i < v[b].size(); ++i)
+        v[b][i] = Newmark::end_velocity(dt,
+                                        field.displacement[i] + increment[b][i],
+                                        field.velocity[i]);
+    });
     return v;
   }
 
@@ -412,14 +449,14 @@ namespace mpmcd
   BodySystem<dim>::set_contact_forces(const ContactSet<dim> &contacts,
                                       const bool             none)
   {
-    for (auto &body : bodies)
-      body.field.contact_force = 0;
-    if (!none)
-      for (unsigned int b = 0; b < bodies.size(); ++b)
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      bodies[b].field.contact_force = 0;
+      if (!none)
         contacts.nodal_forces(b,
                               bodies[b].field.dofs.n_dofs(),
                               contacts.forces(),
                               bodies[b].field.contact_force);
+    });
   }
 
 
@@ -432,23 +469,34 @@ namespace mpmcd
   {
     const unsigned int          nb = bodies.size();
     std::vector<Vector<double>> correction(nb);
-    for (unsigned int b = 0; b < nb; ++b)
-      if (!without_contacts && bodies[b].field.contact_force.l2_norm() > 0)
-        solve_linear(b, bodies[b].field.contact_force, correction[b]);
-      else
-        correction[b].reinit(bodies[b].field.contact_force.size());
+    for_each_index(
+      nb,
+      [&](const unsigned int b) {
+        if (!without_contacts && bodies[b].field.contact_force.l2_norm() > 0)
+          solve_linear(b, bodies[b].field.contact_force, correction[b]);
+        else
+          correction[b].reinit(bodies[b].field.contact_force.size());
+      },
+      solves_on_threads());
     if (!without_contacts)
       reduce_over_owners(correction);
+    // The norms per body, summed in the order of the bodies; the energy in
+    // one running sum, as it always was.
+    std::vector<std::pair<double, double>> squares(nb);
+    for_each_index(nb, [&](const unsigned int b) {
+      BodyField<dim> &field = bodies[b].field;
+      increment[b]          = free_increment[b];
+      if (!without_contacts)
+        increment[b] += correction[b];
+      field.displacement += increment[b];
+      squares[b] = {increment[b].norm_sqr(), field.displacement.norm_sqr()};
+    });
     IncrementNorms norms;
     for (unsigned int b = 0; b < nb; ++b)
       {
-        BodyField<dim> &field = bodies[b].field;
-        increment[b]          = free_increment[b];
-        if (!without_contacts)
-          increment[b] += correction[b];
-        field.displacement += increment[b];
-        norms.increment_square += increment[b].norm_sqr();
-        norms.displacement_square += field.displacement.norm_sqr();
+        const BodyField<dim> &field = bodies[b].field;
+        norms.increment_square += squares[b].first;
+        norms.displacement_square += squares[b].second;
         for (unsigned int i = 0; i < increment[b].size(); ++i)
           norms.energy +=
             increment[b][i] * (field.residual[i] + field.contact_force[i]);

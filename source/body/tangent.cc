@@ -1,5 +1,6 @@
 #include <mpmcd/base/exact_sum.h>
 #include <mpmcd/base/exceptions.h>
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/body/body_system.h>
 #include <mpmcd/time_integration/newmark.h>
 
@@ -51,6 +52,25 @@ namespace mpmcd
 
 
     /**
+     * The scratch arrays of one point's stiffness: the order of its nodes,
+     * its columns and its block.
+     */
+    template <int dim>
+    struct PointScratch
+    {
+      /** The most nodes a point reaches. */
+      static constexpr unsigned int n = BackgroundGrid<dim>::max_support;
+      /** The order of the nodes. */
+      using Order = std::array<unsigned int, n>;
+      /** The columns. */
+      using Columns = std::array<types::global_dof_index, n * dim>;
+      /** The block. */
+      using Block = std::array<double, n * dim * n * dim>;
+    };
+
+
+
+    /**
      * The order of the nodes of @p c by increasing index into @p order.
      */
     template <int dim>
@@ -80,91 +100,107 @@ namespace mpmcd
       offset[b + 1] = offset[b] + bodies[b].field.dofs.n_dofs();
 
     // The first stresses, then their forces in exact sums (ExactSum), whose
-    // bound is the largest V |P| |grad N| over all ranks.
-    double largest = 0;
-    for (const auto &particle : particle_handler)
-      {
-        PointCache<dim> &c = cache[particle.get_local_index()];
-        if (is_rigid(c.body))
-          continue;
-        const BodyField<dim> &field = bodies[c.body].field;
-        const auto            props = particle.get_properties();
-
-        Tensor<2, dim> grad_u;
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
-          for (unsigned int d = 0; d < dim; ++d)
+    // bound is the largest V |P| |grad N| over all ranks. A body's points
+    // and entries are its own: the bodies on threads.
+    const bool          exact = parameters.solver.reproducible_sums;
+    auto               &pool  = particle_handler.get_property_pool();
+    std::vector<double> largest(n, 0.);
+    ExactSum            sum;
+    const auto          add_forces = [&](const unsigned int b) {
+      const std::size_t base = offset[b];
+      for (const unsigned int p : body_points[b])
+        {
+          const PointCache<dim> &c = cache[p];
+          const double           V = pool.get_properties(p)[P::volume];
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
             {
-              const double u = field.displacement[c.nodes[v] * dim + d];
-              for (unsigned int e = 0; e < dim; ++e)
-                grad_u[d][e] += u * c.gradients[v][e];
+              const Tensor<1, dim> f = -V * (c.step_stress * c.gradients[v]);
+              for (unsigned int d = 0; d < dim; ++d)
+                sum.add(base + c.nodes[v] * dim + d, f[d]);
             }
-        const MaterialState<dim> state = point_state(props, grad_u);
-        c.displacement_gradient        = grad_u;
-        const double J_step =
-          determinant(unit_symmetric_tensor<dim>() + grad_u);
-        AssertThrow(J_step > 0 && std::isfinite(J_step),
-                    ExcMessage(
-                      "a material point of body " + std::to_string(c.body) +
-                      " at " + format_number(particle.get_location()[0]) +
-                      ", " + format_number(particle.get_location()[1]) +
-                      " is inverted by the trial displacement "
-                      "(det(I + grad u) = " +
-                      format_number(J_step) +
-                      "). Reduce 'Time/Time step' or refine 'Grid/"
-                      "Cell size'."));
-        c.step_stress = parameters.bodies[c.body].material->step_stress(state);
-        if (parameters.solver.reproducible_sums)
-          {
-            double gradient = 0;
-            for (unsigned int v = 0; v < c.n_nodes; ++v)
-              gradient = std::max(gradient, c.gradients[v].norm());
-            largest =
-              std::max(largest,
-                       props[P::volume] * c.step_stress.norm() * gradient);
-          }
-      }
-    if (parameters.solver.reproducible_sums)
-      largest = Utilities::MPI::max(largest, mpi_communicator);
+        }
+    };
+    if (!exact)
+      sum.reinit(offset[n], 0., false);
+    for_each_index(n, [&](const unsigned int b) {
+      if (is_rigid(b))
+        return;
+      const BodyField<dim> &field = bodies[b].field;
+      for (const unsigned int p : body_points[b])
+        {
+          PointCache<dim> &c     = cache[p];
+          const auto       props = pool.get_properties(p);
 
-    ExactSum sum;
-    sum.reinit(offset[n], largest, parameters.solver.reproducible_sums);
-    for (const auto &particle : particle_handler)
-      {
-        const PointCache<dim> &c = cache[particle.get_local_index()];
-        if (is_rigid(c.body))
-          continue;
-        const double      V    = particle.get_properties()[P::volume];
-        const std::size_t base = offset[c.body];
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
-          {
-            const Tensor<1, dim> f = -V * (c.step_stress * c.gradients[v]);
+          Tensor<2, dim> grad_u;
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
             for (unsigned int d = 0; d < dim; ++d)
-              sum.add(base + c.nodes[v] * dim + d, f[d]);
-          }
+              {
+                const double u = field.displacement[c.nodes[v] * dim + d];
+                for (unsigned int e = 0; e < dim; ++e)
+                  grad_u[d][e] += u * c.gradients[v][e];
+              }
+          const MaterialState<dim> state = point_state(props, grad_u);
+          c.displacement_gradient        = grad_u;
+          const double J_step =
+            determinant(unit_symmetric_tensor<dim>() + grad_u);
+          const Point<dim> &x = pool.get_location(p);
+          AssertThrow(J_step > 0 && std::isfinite(J_step),
+                      ExcMessage("a material point of body " +
+                                 std::to_string(b) + " at " +
+                                 format_number(x[0]) + ", " +
+                                 format_number(x[1]) +
+                                 " is inverted by the trial displacement "
+                                 "(det(I + grad u) = " +
+                                 format_number(J_step) +
+                                 "). Reduce 'Time/Time step' or refine 'Grid/"
+                                 "Cell size'."));
+          c.step_stress = parameters.bodies[b].material->step_stress(state);
+          if (exact)
+            {
+              double gradient = 0;
+              for (unsigned int v = 0; v < c.n_nodes; ++v)
+                gradient = std::max(gradient, c.gradients[v].norm());
+              largest[b] =
+                std::max(largest[b],
+                         props[P::volume] * c.step_stress.norm() * gradient);
+            }
+        }
+      if (!exact)
+        add_forces(b);
+    });
+    if (exact)
+      {
+        double bound = 0;
+        for (const double x : largest)
+          bound = std::max(bound, x);
+        bound = Utilities::MPI::max(bound, mpi_communicator);
+        sum.reinit(offset[n], bound, true);
+        for_each_index(n, [&](const unsigned int b) {
+          if (!is_rigid(b))
+            add_forces(b);
+        });
       }
     sum.sum_over_ranks(mpi_communicator);
     std::vector<double> buffer;
     sum.values(buffer);
 
     for (unsigned int b = 0; b < n; ++b)
-      {
-        if (is_rigid(b))
-          {
-            assemble_rigid_residual(b);
-            continue;
-          }
-        BodyField<dim> &field = bodies[b].field;
-        for (unsigned int i = 0; i < field.residual.size(); ++i)
-          {
-            const double a_new =
-              Newmark::end_acceleration(dt,
-                                        field.displacement[i],
-                                        field.velocity[i],
-                                        field.acceleration[i]);
-            field.residual[i] = buffer[offset[b] + i] +
-                                field.external_force[i] - field.mass[i] * a_new;
-          }
-      }
+      if (is_rigid(b))
+        assemble_rigid_residual(b);
+    for_each_index(n, [&](const unsigned int b) {
+      if (is_rigid(b))
+        return;
+      BodyField<dim> &field = bodies[b].field;
+      for (unsigned int i = 0; i < field.residual.size(); ++i)
+        {
+          const double a_new = Newmark::end_acceleration(dt,
+                                                         field.displacement[i],
+                                                         field.velocity[i],
+                                                         field.acceleration[i]);
+          field.residual[i]  = buffer[offset[b] + i] + field.external_force[i] -
+                              field.mass[i] * a_new;
+        }
+    });
   }
 
 
@@ -187,22 +223,27 @@ namespace mpmcd
     // is kept while the body's nodes are (setup_body_dofs() drops it when
     // they change); only bodies without a factorisation are assembled.
     unsigned int n_renewed = 0;
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
+    for (const auto &body : bodies)
+      n_renewed += body.field.factorised ? 0 : 1;
+    // The factorisations with Trilinos' AMG stay on one thread.
+    const bool threads =
+      parameters.solver.linear_solver != LinearSolver::cg_amg;
+    for_each_index(
+      bodies.size(),
+      [&](const unsigned int b) {
         BodyField<dim> &field = bodies[b].field;
         if (field.factorised)
-          continue;
-        ++n_renewed;
+          return;
         field.band.reset();
         field.direct.reset();
         field.amg.reset();
         field.amg_matrix.reset();
         if (!bodies[b].split && bodies[b].owner != rank)
-          continue;
+          return;
         if (field.matrix)
           {
             *field.matrix = 0;
-            continue;
+            return;
           }
         DynamicSparsityPattern dsp(field.dofs.n_dofs());
         field.dofs.make_sparsity_pattern(grid, dsp, reach);
@@ -210,23 +251,25 @@ namespace mpmcd
         field.sparsity->copy_from(dsp);
         field.half_bandwidth = field.sparsity->bandwidth();
         field.matrix = std::make_unique<SparseMatrix<double>>(*field.sparsity);
-      }
+      },
+      threads);
 
     if (parameters.solver.reproducible_sums)
       assemble_tangents_exactly();
     else
       assemble_tangents();
 
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
+    for_each_index(
+      bodies.size(),
+      [&](const unsigned int b) {
         BodyField<dim> &field = bodies[b].field;
         if (field.factorised)
-          continue;
+          return;
         field.factorised      = true;
         field.factorised_dt   = dt;
         field.factorised_step = step;
         if (bodies[b].owner != rank)
-          continue;
+          return;
         for (unsigned int i = 0; i < field.dofs.n_dofs(); ++i)
           field.matrix->add(i, i, Newmark::mass_factor(dt) * field.mass[i]);
         if (parameters.solver.tangent_update == TangentUpdate::when_needed)
@@ -278,7 +321,8 @@ namespace mpmcd
             data.aggregation_threshold = 0.02;
             field.amg->initialize(*field.amg_matrix, data);
           }
-      }
+      },
+      threads);
     n_factorisations += n_renewed;
     return n_renewed;
   }
@@ -294,41 +338,45 @@ namespace mpmcd
       Utilities::MPI::this_mpi_process(mpi_communicator);
     const unsigned int n_ranks =
       Utilities::MPI::n_mpi_processes(mpi_communicator);
-    constexpr unsigned int max_support = BackgroundGrid<dim>::max_support;
-    std::array<unsigned int, max_support>                     order;
-    std::array<types::global_dof_index, max_support * dim>    columns;
-    std::array<double, max_support * dim * max_support * dim> K;
-    for (const auto &particle : particle_handler)
-      {
-        const PointCache<dim> &c = cache[particle.get_local_index()];
-        if (bodies[c.body].field.factorised)
-          continue;
-        const unsigned int nc    = c.n_nodes;
-        BodyField<dim>    &field = bodies[c.body].field;
-        const auto         props = particle.get_properties();
+    using Scratch = PointScratch<dim>;
+    auto &pool    = particle_handler.get_property_pool();
+    // Each body into its own matrix: the bodies on threads.
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      BodyField<dim> &field = bodies[b].field;
+      if (field.factorised)
+        return;
+      typename Scratch::Order   order;
+      typename Scratch::Columns columns;
+      typename Scratch::Block   K;
+      for (const unsigned int p : body_points[b])
+        {
+          const PointCache<dim> &c     = cache[p];
+          const unsigned int     nc    = c.n_nodes;
+          const auto             props = pool.get_properties(p);
 
-        const MaterialState<dim> state =
-          point_state(props, c.displacement_gradient);
-        const Tensor<4, dim> C =
-          parameters.bodies[c.body].material->step_tangent(state);
-        const double V = props[P::volume];
+          const MaterialState<dim> state =
+            point_state(props, c.displacement_gradient);
+          const Tensor<4, dim> C =
+            parameters.bodies[b].material->step_tangent(state);
+          const double V = props[P::volume];
 
-        // The point's nodes in increasing order, so that each row goes into
-        // the matrix by a merge with its sorted columns.
-        sort_nodes(c, order.data());
-        for (unsigned int q = 0; q < nc; ++q)
-          for (unsigned int k = 0; k < dim; ++k)
-            columns[q * dim + k] = c.nodes[order[q]] * dim + k;
+          // The point's nodes in increasing order, so that each row goes
+          // into the matrix by a merge with its sorted columns.
+          sort_nodes(c, order.data());
+          for (unsigned int q = 0; q < nc; ++q)
+            for (unsigned int k = 0; k < dim; ++k)
+              columns[q * dim + k] = c.nodes[order[q]] * dim + k;
 
-        point_stiffness(c, order.data(), C, V, K.data());
-        for (unsigned int r = 0; r < nc * dim; ++r)
-          field.matrix->add(columns[r],
-                            nc * dim,
-                            columns.data(),
-                            &K[r * nc * dim],
-                            false,
-                            true);
-      }
+          point_stiffness(c, order.data(), C, V, K.data());
+          for (unsigned int r = 0; r < nc * dim; ++r)
+            field.matrix->add(columns[r],
+                              nc * dim,
+                              columns.data(),
+                              &K[r * nc * dim],
+                              false,
+                              true);
+        }
+    });
 
     // One exchange of the entries of all tangents split over ranks.
     if (n_ranks > 1)

@@ -1,5 +1,6 @@
 #include <mpmcd/base/exact_sum.h>
 #include <mpmcd/base/exceptions.h>
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/body/body_system.h>
 #include <mpmcd/time_integration/newmark.h>
 
@@ -42,34 +43,43 @@ namespace mpmcd
     const unsigned int n  = parameters.bodies.size();
     AssertDimension(bodies.size(), n);
 
-    // The nodes this rank's points reach, per body; the points' shape
-    // functions go into the cache at once (compute_point_cache() numbers
-    // their nodes).
-    std::vector<std::vector<NodeIndex>> local(n);
-    std::vector<unsigned int>           n_local_points(n, 0);
+    // The points of each body, in the handler's order; the nodes this
+    // rank's points reach, per body; the points' shape functions go into
+    // the cache at once (compute_point_cache() numbers their nodes).
     cache.resize(particle_handler.get_max_local_particle_index());
     support_nodes.resize(cache.size());
+    body_points.resize(n);
+    for (auto &list : body_points)
+      list.clear();
     for (const auto &particle : particle_handler)
       {
         const unsigned int i     = particle.get_local_index();
-        PointCache<dim>   &c     = cache[i];
         const auto         props = particle.get_properties();
-        c.body = static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
-        ++n_local_points[c.body];
-        c.n_nodes = grid.point_support(particle.get_location(),
-                                       point_half_width(c.body),
-                                       support_nodes[i],
-                                       c.values,
-                                       c.gradients);
-        local[c.body].insert(local[c.body].end(),
-                             support_nodes[i].begin(),
-                             support_nodes[i].begin() + c.n_nodes);
+        cache[i].body =
+          static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
+        body_points[cache[i].body].push_back(i);
       }
-    for (auto &v : local)
-      {
-        std::sort(v.begin(), v.end());
-        v.erase(std::unique(v.begin(), v.end()), v.end());
-      }
+    std::vector<std::vector<NodeIndex>> local(n);
+    std::vector<unsigned int>           n_local_points(n, 0);
+    const auto &pool = particle_handler.get_property_pool();
+    for_each_index(n, [&](const unsigned int b) {
+      for (const unsigned int i : body_points[b])
+        {
+          PointCache<dim> &c = cache[i];
+          c.n_nodes          = grid.point_support(pool.get_location(i),
+                                         point_half_width(b),
+                                         support_nodes[i],
+                                         c.values,
+                                         c.gradients);
+          local[b].insert(local[b].end(),
+                          support_nodes[i].begin(),
+                          support_nodes[i].begin() + c.n_nodes);
+        }
+      n_local_points[b] = body_points[b].size();
+      std::sort(local[b].begin(), local[b].end());
+      local[b].erase(std::unique(local[b].begin(), local[b].end()),
+                     local[b].end());
+    });
 
     // One exchange for all bodies: (body, node) pairs.
     std::vector<std::pair<unsigned int, NodeIndex>> mine;
@@ -168,18 +178,19 @@ namespace mpmcd
   void
   BodySystem<dim>::compute_point_cache()
   {
-    for (const auto &particle : particle_handler)
-      {
-        const unsigned int i = particle.get_local_index();
-        PointCache<dim>   &c = cache[i];
-        // point_support() gives the nodes in increasing order.
-        bodies[c.body].field.dofs.compact_nodes(support_nodes[i].data(),
-                                                c.n_nodes,
-                                                c.nodes.data());
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
-          Assert(c.nodes[v] != numbers::invalid_unsigned_int,
-                 ExcInternalError());
-      }
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      for (const unsigned int i : body_points[b])
+        {
+          PointCache<dim> &c = cache[i];
+          // point_support() gives the nodes in increasing order.
+          bodies[b].field.dofs.compact_nodes(support_nodes[i].data(),
+                                             c.n_nodes,
+                                             c.nodes.data());
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
+            Assert(c.nodes[v] != numbers::invalid_unsigned_int,
+                   ExcInternalError());
+        }
+    });
   }
 
 
@@ -245,27 +256,31 @@ namespace mpmcd
     else
       sum.reinit(offset[n], 0., false);
 
-    for (const auto &particle : particle_handler)
-      {
-        const PointCache<dim> &c     = cache[particle.get_local_index()];
-        const auto             props = particle.get_properties();
-        const double           m     = props[P::mass];
-        const unsigned int     nd    = bodies[c.body].field.dofs.n_dofs();
-        const std::size_t      base  = offset[c.body];
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
-          {
-            const double w = c.values[v] * m;
-            // The mass once per node, in its first component's entry.
-            sum.add(base + c.nodes[v] * dim, w);
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                const std::size_t i = base + c.nodes[v] * dim + d;
-                sum.add(nd + i, w * props[P::velocity + d]);
-                sum.add(2 * nd + i, w * props[P::acceleration + d]);
-                sum.add(3 * nd + i, m * c.gradients[v][d]);
-              }
-          }
-      }
+    // A body's entries are its own: the bodies on threads.
+    auto &pool = particle_handler.get_property_pool();
+    for_each_index(n, [&](const unsigned int b) {
+      const unsigned int nd   = bodies[b].field.dofs.n_dofs();
+      const std::size_t  base = offset[b];
+      for (const unsigned int p : body_points[b])
+        {
+          const PointCache<dim> &c     = cache[p];
+          const auto             props = pool.get_properties(p);
+          const double           m     = props[P::mass];
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
+            {
+              const double w = c.values[v] * m;
+              // The mass once per node, in its first component's entry.
+              sum.add(base + c.nodes[v] * dim, w);
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const std::size_t i = base + c.nodes[v] * dim + d;
+                  sum.add(nd + i, w * props[P::velocity + d]);
+                  sum.add(2 * nd + i, w * props[P::acceleration + d]);
+                  sum.add(3 * nd + i, m * c.gradients[v][d]);
+                }
+            }
+        }
+    });
     sum.sum_over_ranks(mpi_communicator);
     std::vector<double> buffer;
     sum.values(buffer);
@@ -274,25 +289,24 @@ namespace mpmcd
     // (None without gravity: external_force was zeroed with its size.)
     const Tensor<1, dim> gravity     = parameters.physics.gravity_at(time + dt);
     const bool           has_gravity = gravity.norm_square() > 0;
-    for (unsigned int b = 0; b < n; ++b)
-      {
-        BodyField<dim>    &field = bodies[b].field;
-        const unsigned int nd    = field.dofs.n_dofs();
-        const double      *base  = buffer.data() + offset[b];
-        for (unsigned int i = 0; i < nd; ++i)
-          {
-            const double m = base[i - i % dim];
-            field.mass[i]  = m;
-            if (m > 0)
-              {
-                field.velocity[i]     = base[nd + i] / m;
-                field.acceleration[i] = base[2 * nd + i] / m;
-              }
-            if (has_gravity)
-              field.external_force[i] = m * gravity[i % dim];
-            field.mass_gradient[i] = base[3 * nd + i];
-          }
-      }
+    for_each_index(n, [&](const unsigned int b) {
+      BodyField<dim>    &field = bodies[b].field;
+      const unsigned int nd    = field.dofs.n_dofs();
+      const double      *base  = buffer.data() + offset[b];
+      for (unsigned int i = 0; i < nd; ++i)
+        {
+          const double m = base[i - i % dim];
+          field.mass[i]  = m;
+          if (m > 0)
+            {
+              field.velocity[i]     = base[nd + i] / m;
+              field.acceleration[i] = base[2 * nd + i] / m;
+            }
+          if (has_gravity)
+            field.external_force[i] = m * gravity[i % dim];
+          field.mass_gradient[i] = base[3 * nd + i];
+        }
+    });
     set_rigid_nodal_fields();
   }
 
@@ -353,81 +367,83 @@ namespace mpmcd
 
     // End-of-step nodal accelerations and velocities.
     std::vector<Vector<double>> new_acceleration(bodies.size());
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
-        BodyField<dim> &field = bodies[b].field;
-        for (const double u : field.displacement)
-          AssertThrow(std::isfinite(u),
-                      clock.failure(0,
-                                    "the nodal displacement of body " +
-                                      std::to_string(b) +
-                                      " is not a finite number."));
-        Vector<double> &a = new_acceleration[b];
-        a.reinit(field.displacement.size());
-        for (unsigned int i = 0; i < a.size(); ++i)
-          a[i] = Newmark::end_acceleration(dt,
-                                           field.displacement[i],
-                                           field.velocity[i],
-                                           field.acceleration[i]);
-      }
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      BodyField<dim> &field = bodies[b].field;
+      for (const double u : field.displacement)
+        AssertThrow(std::isfinite(u),
+                    clock.failure(0,
+                                  "the nodal displacement of body " +
+                                    std::to_string(b) +
+                                    " is not a finite number."));
+      Vector<double> &a = new_acceleration[b];
+      a.reinit(field.displacement.size());
+      for (unsigned int i = 0; i < a.size(); ++i)
+        a[i] = Newmark::end_acceleration(dt,
+                                         field.displacement[i],
+                                         field.velocity[i],
+                                         field.acceleration[i]);
+    });
     rigid_grid_to_particles();
 
-    for (auto &particle : particle_handler)
-      {
-        const PointCache<dim> &c = cache[particle.get_local_index()];
-        if (is_rigid(c.body))
-          continue;
-        const BodyField<dim> &field = bodies[c.body].field;
-        const Vector<double> &an    = new_acceleration[c.body];
-        auto                  props = particle.get_properties();
+    auto &pool = particle_handler.get_property_pool();
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      if (is_rigid(b))
+        return;
+      const BodyField<dim> &field = bodies[b].field;
+      const Vector<double> &an    = new_acceleration[b];
+      for (const unsigned int p : body_points[b])
+        {
+          const PointCache<dim> &c     = cache[p];
+          auto                   props = pool.get_properties(p);
 
-        Tensor<1, dim> a, dv, u, impulse;
-        Tensor<2, dim> grad_u;
-        for (unsigned int v = 0; v < c.n_nodes; ++v)
-          {
-            const unsigned int k = c.nodes[v];
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                const unsigned int i = k * dim + d;
-                a[d] += c.values[v] * an[i];
-                dv[d] += c.values[v] * (field.acceleration[i] + an[i]);
-                impulse[d] += c.values[v] * field.impulse_velocity[i];
-                u[d] += c.values[v] * field.displacement[i];
-                for (unsigned int e = 0; e < dim; ++e)
-                  grad_u[d][e] += field.displacement[i] * c.gradients[v][e];
-              }
-          }
+          Tensor<1, dim> a, dv, u, impulse;
+          Tensor<2, dim> grad_u;
+          for (unsigned int v = 0; v < c.n_nodes; ++v)
+            {
+              const unsigned int k = c.nodes[v];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const unsigned int i = k * dim + d;
+                  a[d] += c.values[v] * an[i];
+                  dv[d] += c.values[v] * (field.acceleration[i] + an[i]);
+                  impulse[d] += c.values[v] * field.impulse_velocity[i];
+                  u[d] += c.values[v] * field.displacement[i];
+                  for (unsigned int e = 0; e < dim; ++e)
+                    grad_u[d][e] += field.displacement[i] * c.gradients[v][e];
+                }
+            }
 
-        const MaterialState<dim>      state = point_state(props, grad_u);
-        const SymmetricTensor<2, dim> stress =
-          parameters.bodies[c.body].material->stress(state);
+          const MaterialState<dim>      state = point_state(props, grad_u);
+          const SymmetricTensor<2, dim> stress =
+            parameters.bodies[b].material->stress(state);
 
-        Tensor<2, dim> F = (unit_symmetric_tensor<dim>() + grad_u) *
-                           state.old_deformation_gradient;
-        const double J = determinant(F);
-        AssertThrow(
-          J > 0 && std::isfinite(J),
-          clock.failure(0,
-                        "a material point of body " + std::to_string(c.body) +
-                          " was inverted (det F = " + format_number(J) +
-                          "). Reduce 'Time/Time step' or refine "
-                          "'Grid/Cell size'."));
+          Tensor<2, dim> F = (unit_symmetric_tensor<dim>() + grad_u) *
+                             state.old_deformation_gradient;
+          const double J = determinant(F);
+          AssertThrow(
+            J > 0 && std::isfinite(J),
+            clock.failure(0,
+                          "a material point of body " + std::to_string(b) +
+                            " was inverted (det F = " + format_number(J) +
+                            "). Reduce 'Time/Time step' or refine "
+                            "'Grid/Cell size'."));
 
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            props[P::acceleration + d] = a[d];
-            props[P::velocity + d] +=
-              impulse[d] + Newmark::velocity_change(dt, dv[d]);
-            for (unsigned int e = 0; e < dim; ++e)
-              props[P::deformation_gradient + d * dim + e] = F[d][e];
-          }
-        for (unsigned int k = 0;
-             k < SymmetricTensor<2, dim>::n_independent_components;
-             ++k)
-          props[P::stress + k] = stress.access_raw_entry(k);
-        props[P::volume] = J * props[P::initial_volume];
-        particle.set_location(particle.get_location() + u);
-      }
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              props[P::acceleration + d] = a[d];
+              props[P::velocity + d] +=
+                impulse[d] + Newmark::velocity_change(dt, dv[d]);
+              for (unsigned int e = 0; e < dim; ++e)
+                props[P::deformation_gradient + d * dim + e] = F[d][e];
+            }
+          for (unsigned int k = 0;
+               k < SymmetricTensor<2, dim>::n_independent_components;
+               ++k)
+            props[P::stress + k] = stress.access_raw_entry(k);
+          props[P::volume] = J * props[P::initial_volume];
+          pool.set_location(p, pool.get_location(p) + u);
+        }
+    });
     particle_handler.sort_particles_into_subdomains_and_cells();
     AssertThrow(particle_handler.n_global_particles() == n_initial_particles,
                 ExcMessage(
@@ -440,28 +456,25 @@ namespace mpmcd
     // Move the outlines with the displacement of their bodies.
     const double h = grid.cell_size();
     move_anchored_outlines();
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
-        if (is_rigid(b) || bodies[b].outline.has_anchors())
-          continue;
-        // The moves of the converged step (compute_marker_moves()).
-        auto &markers = bodies[b].outline.markers();
-        AssertDimension(bodies[b].marker_moves.size(), markers.size());
-        for (unsigned int i = 0; i < markers.size(); ++i)
-          markers[i] += bodies[b].marker_moves[i];
-        bodies[b].outline.refine(2 * parameters.contact.outline_spacing * h);
-        bodies[b].marker_moves.clear();
-      }
+    for_each_index(bodies.size(), [&](const unsigned int b) {
+      if (!is_rigid(b) && !bodies[b].outline.has_anchors())
+        {
+          // The moves of the converged step (compute_marker_moves()).
+          auto &markers = bodies[b].outline.markers();
+          AssertDimension(bodies[b].marker_moves.size(), markers.size());
+          for (unsigned int i = 0; i < markers.size(); ++i)
+            markers[i] += bodies[b].marker_moves[i];
+          bodies[b].outline.refine(2 * parameters.contact.outline_spacing * h);
+          bodies[b].marker_moves.clear();
+        }
 
-    // Keep the end-of-step nodal velocity for the output.
-    for (unsigned int b = 0; b < bodies.size(); ++b)
-      {
-        BodyField<dim> &field = bodies[b].field;
-        for (unsigned int i = 0; i < field.velocity.size(); ++i)
-          field.velocity[i] =
-            Newmark::end_velocity(dt, field.displacement[i], field.velocity[i]);
-        field.acceleration = new_acceleration[b];
-      }
+      // Keep the end-of-step nodal velocity for the output.
+      BodyField<dim> &field = bodies[b].field;
+      for (unsigned int i = 0; i < field.velocity.size(); ++i)
+        field.velocity[i] =
+          Newmark::end_velocity(dt, field.displacement[i], field.velocity[i]);
+      field.acceleration = new_acceleration[b];
+    });
   }
 
 

@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/contact/compliance.h>
 #include <mpmcd/time_integration/newmark.h>
 
@@ -73,9 +74,13 @@ namespace mpmcd
       }
     std::vector<double> values(n_values, 0.);
 
-    std::size_t offset = 0;
+    // Each body's block into its own part of the values: on threads.
+    std::vector<std::size_t> offset(nb + 1, 0);
     for (unsigned int b = 0; b < nb; ++b)
-      {
+      offset[b + 1] = offset[b] + directions[b].size() * directions[b].size();
+    for_each_index(
+      nb,
+      [&](const unsigned int b) {
         const unsigned int m = directions[b].size();
         if (bodies.body(b).owner == rank && m > 0)
           {
@@ -86,10 +91,10 @@ namespace mpmcd
               for (const auto &[dof, value] : contacts.unit_force(
                      b, directions[b][i].first, directions[b][i].second))
                 h[i][dof] += value;
-            bodies.compliance_block(b, h, values.data() + offset);
+            bodies.compliance_block(b, h, values.data() + offset[b]);
           }
-        offset += m * m;
-      }
+      },
+      bodies.solves_on_threads());
     add_blocks(directions, directions, values, contacts, dt);
   }
 
@@ -167,9 +172,12 @@ namespace mpmcd
 
     const unsigned int rank =
       Utilities::MPI::this_mpi_process(mpi_communicator);
-    std::size_t offset = 0;
+    std::vector<std::size_t> offset(nb + 1, 0);
     for (unsigned int b = 0; b < nb; ++b)
-      {
+      offset[b + 1] = offset[b] + rows[b].size() * columns[b].size();
+    for_each_index(
+      nb,
+      [&](const unsigned int b) {
         const unsigned int m = rows[b].size(), m_new = columns[b].size();
         if (bodies.body(b).owner == rank && m_new > 0)
           {
@@ -181,10 +189,10 @@ namespace mpmcd
               g[j] = contacts.unit_force(b,
                                          columns[b][j].first,
                                          columns[b][j].second);
-            bodies.compliance_columns(b, h, g, values.data() + offset);
+            bodies.compliance_columns(b, h, g, values.data() + offset[b]);
           }
-        offset += m * m_new;
-      }
+      },
+      bodies.solves_on_threads());
     add_blocks(rows, columns, values, contacts, dt);
     for (const unsigned int c : new_contacts)
       contacts.in_compliance[c] = true;

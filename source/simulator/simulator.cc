@@ -3,6 +3,7 @@
 #include <mpmcd/simulator.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 
 #include <cmath>
 #include <filesystem>
@@ -234,6 +235,8 @@ namespace mpmcd
       {
         pcout << "Tangent factorisations: " << bodies.n_tangent_factorisations()
               << " in " << clock.step() << " steps" << std::endl;
+        pcout << "Threads per rank: " << MultithreadInfo::n_threads()
+              << std::endl;
         timer->print_summary();
       }
   }

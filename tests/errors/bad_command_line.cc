@@ -1,6 +1,6 @@
 // Command lines that mpmcd cannot use: an unknown option, no parameter
 // file, two files, --set without its argument, an unknown format for
-// --print-parameters.
+// --print-parameters, --threads without a number of at least 1.
 
 #include "error_test.h"
 
@@ -21,7 +21,9 @@ main(int argc, char **argv)
     {"good.prm other.prm",
      {"More than one parameter file", "'good.prm'", "'other.prm'"}},
     {"good.prm --set", {"--set needs an argument", "Section/Parameter=value"}},
-    {"--print-parameters xml", {"--print-parameters", "'xml'", "prm or json"}}};
+    {"--print-parameters xml", {"--print-parameters", "'xml'", "prm or json"}},
+    {"good.prm --threads 0", {"--threads", "at least 1", "'0'"}},
+    {"good.prm --threads two", {"--threads", "at least 1", "'two'"}}};
   for (const auto &[arguments, expected] : cases)
     {
       deallog << "mpmcd " << arguments << std::endl;

@@ -1,4 +1,5 @@
-"""Benchmark 'scaling': the cost of a compaction step on 1 and 2 MPI ranks.
+"""Benchmark 'scaling': the cost of a compaction step on 1 and 2 MPI ranks,
+and on 1 and 2 threads of one rank.
 
  (a) strong scaling: prm/compaction-200.prm and prm/compaction-1000.prm, a
      fixed number of steps of 1 us (Time/Adaptive = false), on 1 and 2
@@ -10,6 +11,10 @@
  (c) seconds per step per degree of freedom (column dofs of
      statistics.csv) of the 1000-disk run against the 30-disk run
      (prm/compaction.prm, 1 rank);
+ (e) threads: prm/compaction-1000.prm on 1 rank with 2 threads (--threads
+     2) against 1 thread, and against 2 ranks of 1 thread (the issue's
+     targets: 2 threads >= 1.7 times faster than 1, 2 ranks >= 1.6 times);
+     every other run has one thread per rank;
  (d) the full 1000-disk compaction to phi = 0.9 on 2 ranks: not rerun by
      `scripts/bench scaling` (some 10-40 minutes); its row of
      tests/performance/results/scaling.csv is kept, and
@@ -47,7 +52,8 @@ REPEAT = 2
 SLAB = 500             # (b): SLAB disks on 1 rank against 2 SLAB on 2
 QUICK = {"STEPS": 3, "STEPS_1000": 2, "REPEAT": 1}
 
-CSV_COLUMNS = ["group", "case", "disks", "ranks", "repeat", "status",
+CSV_COLUMNS = ["group", "case", "disks", "ranks", "threads", "repeat",
+               "status",
                "message", "wall_s", "cpu_s", "cpu_share", "steps",
                "newton_mean", "newton_max", "sweeps_mean", "dofs_mean",
                "step_compute_s", "per_step_s", "per_step_per_dof",
@@ -131,14 +137,17 @@ def slab_sets(n, out_root):
                                                   lower[1] + cells * h))]
 
 
-def short_run(case, scene, disks, ranks, repeat, steps, extra=()):
+def short_run(case, scene, disks, ranks, repeat, steps, extra=(), threads=1):
     sets = [("Time/Adaptive", "false"), ("Time/Time step", "%g" % DT),
             ("Time/End time", "%.9g" % (steps * DT * (1 + 1e-6)))] + \
         list(extra)
-    params = {"case": case, "disks": disks, "ranks": ranks, "repeat": repeat}
-    group = "weak" if case.startswith("slab") else "short"
-    return bl.Run("%s_np%d_r%d" % (case, ranks, repeat), scene, sets, params,
-                  group)
+    params = {"case": case, "disks": disks, "ranks": ranks,
+              "threads": threads, "repeat": repeat}
+    group = "weak" if case.startswith("slab") else \
+        "threads" if threads > 1 else "short"
+    name = "%s_np%d_r%d" % (case, ranks, repeat) if threads == 1 else \
+        "%s_np%d_t%d_r%d" % (case, ranks, threads, repeat)
+    return bl.Run(name, scene, sets, params, group)
 
 
 def finish(rec):
@@ -203,7 +212,11 @@ def read_csv(path):
                         "commit", "exe_time", "settings") else v
                 except (TypeError, ValueError):
                     rec[k] = float("nan") if v in ("", "nan") else v
-            for k in ("disks", "ranks", "repeat", "steps"):
+            # rows from before the threads: one thread per rank
+            if not isinstance(rec.get("threads"), float) or \
+                    not math.isfinite(rec["threads"]):
+                rec["threads"] = 1.
+            for k in ("disks", "ranks", "threads", "repeat", "steps"):
                 if isinstance(rec.get(k), float) and math.isfinite(rec[k]):
                     rec[k] = int(rec[k])
             out.append(rec)
@@ -219,14 +232,16 @@ def write(ctx, records):
     ctx.write_section(NAME, section(ctx, records))
 
 
-def fastest(records, case, ranks):
+def fastest(records, case, ranks, threads=1):
     good = [r for r in records if r["case"] == case and r["ranks"] == ranks
+            and r.get("threads", 1) == threads
             and r["status"] == "ok" and math.isfinite(r["per_step_s"])]
     return min(good, key=lambda r: r["per_step_s"]) if good else None
 
 
 def section(ctx, records):
     short = [r for r in records if r["group"] in ("short", "weak")]
+    threaded = [r for r in records if r["group"] == "threads"]
     full = [r for r in records if r["group"] == "full"]
     header = ctx.header(NAME, records).replace(
         "one mpmcd process at a time, serial (no MPI)",
@@ -370,6 +385,9 @@ def section(ctx, records):
               "one, so the cost per dof falls with smaller bodies; the ratio "
               "is not that of the same grains in a larger packing.", ""]
 
+    # (e)
+    lines += threads_section(short, threaded)
+
     # (d)
     lines += ["### (d) The 1000-disk compaction to phi = 0.9", ""]
     for f in full:
@@ -407,6 +425,54 @@ def section(ctx, records):
     return "\n".join(lines)
 
 
+def threads_section(short, threaded):
+    """(e): 2 threads on 1 rank and 2 ranks of 1 thread against 1 rank of
+    1 thread, the 1000-disk step."""
+    lines = ["### (e) Threads: 2 threads on 1 rank, 2 ranks of 1 thread", "",
+             "prm/compaction-1000.prm, the short runs above: 1 rank with "
+             "`--threads 2` (the bodies' work on two threads, "
+             "doc/design.md, 'Threads') against 1 rank of 1 thread, and 2 "
+             "ranks of 1 thread. Targets of the issue: 2 threads at least "
+             "1.7 times faster than 1, 2 ranks at least 1.6 times.", ""]
+    t1 = fastest(short, "compaction-1000", 1)
+    t2 = fastest(short, "compaction-1000", 2)
+    tt = fastest(threaded, "compaction-1000", 1, 2)
+    if not (t1 and tt):
+        return lines + ["Not run yet (`/usr/bin/python3 tests/performance/"
+                        "bench_scaling.py --cases compaction-1000`).", ""]
+    rows = []
+    for label, r, target in (("1 rank, 1 thread", t1, None),
+                             ("1 rank, 2 threads", tt, 1.7),
+                             ("2 ranks, 1 thread each", t2, 1.6)):
+        if r is None:
+            continue
+        reps = [x for x in short + threaded if x["case"] == r["case"] and
+                x["ranks"] == r["ranks"] and
+                x.get("threads", 1) == r.get("threads", 1)]
+        speed = t1["per_step_s"] / r["per_step_s"]
+        rows.append([label, fmt(r["per_step_s"]),
+                     ", ".join(fmt(x["per_step_s"]) for x in reps),
+                     fmt(speed) if target else "1",
+                     ("%g: %s" % (target, "met" if speed >= target else
+                                  "NOT met")) if target else "-",
+                     pct(r["t_assembly_and_factorisation"] /
+                         r["step_compute_s"]),
+                     ", ".join(fmt(x["load"], 2) for x in reps) + " / " +
+                     ", ".join(pct(x["cpu_share"]) for x in reps)])
+    lines += [bl.markdown_table(
+        ["run", "s/step (fastest)", "s/step, all repetitions",
+         "speed-up against 1 rank, 1 thread", "target", 
+         "assembly+factorisation", "load / CPU share of the repetitions"],
+        rows), "",
+        "`CPU share` is CPU time over wall time times ranks: with 2 "
+        "threads on 1 rank it can reach 200%. The load is the 1-minute "
+        "load average at a run's start; on this 2-core machine a speed-up "
+        "of 2 threads or 2 ranks needs both cores free, and a load above 2 "
+        "makes the ratio a measure of the machine's other work as much as "
+        "of the code.", ""]
+    return lines
+
+
 def main(ctx, only=None, repeat=None, ranks=None):
     """(a)-(c); with `only` (a set of case names) just those cases, the
     CSV's rows of the other cases kept."""
@@ -419,13 +485,14 @@ def main(ctx, only=None, repeat=None, ranks=None):
     ctx.started[NAME] = datetime.datetime.now()
     ctx.commit[NAME] = bl.git_commit()
     slab = slab_sets(SLAB, runner.folder) if os.path.isfile(PACKING) else ()
-    plan = [("compaction-30", "prm/compaction.prm", 30, 1, ()),
-            ("compaction-200", "prm/compaction-200.prm", 200, 1, ()),
-            ("compaction-200", "prm/compaction-200.prm", 200, 2, ()),
-            ("compaction-1000", SCENE_1000, 1000, 1, ()),
-            ("compaction-1000", SCENE_1000, 1000, 2, ()),
-            ("slab-%d" % SLAB, SCENE_1000, SLAB, 1, slab),
-            ("slab-%d" % SLAB, SCENE_1000, SLAB, 2, slab)]
+    plan = [("compaction-30", "prm/compaction.prm", 30, 1, (), 1),
+            ("compaction-200", "prm/compaction-200.prm", 200, 1, (), 1),
+            ("compaction-200", "prm/compaction-200.prm", 200, 2, (), 1),
+            ("compaction-1000", SCENE_1000, 1000, 1, (), 1),
+            ("compaction-1000", SCENE_1000, 1000, 1, (), 2),
+            ("compaction-1000", SCENE_1000, 1000, 2, (), 1),
+            ("slab-%d" % SLAB, SCENE_1000, SLAB, 1, slab, 1),
+            ("slab-%d" % SLAB, SCENE_1000, SLAB, 2, slab, 1)]
     if only:
         plan = [p for p in plan if p[0] in only]
     if ranks:
@@ -433,17 +500,19 @@ def main(ctx, only=None, repeat=None, ranks=None):
     runner.expected = repeat * len(plan)
     records = []
     for k in range(repeat):
-        for case, scene, disks, ranks, extra in plan:
+        for case, scene, disks, ranks, extra, threads in plan:
             rec = runner.run(short_run(case, scene, disks, ranks, k,
                                        steps if disks < SLAB else steps_1000,
-                                       extra))
+                                       extra, threads))
             records.append(finish(rec))
     ctx.n_runs[NAME] = len(records)
     old = read_csv(ctx.results_csv(NAME))
-    done = set((r["case"], r["ranks"], r["repeat"]) for r in records)
+    done = set((r["case"], r["ranks"], r["threads"], r["repeat"])
+               for r in records)
     write(ctx, records + [r for r in old if r["group"] == "full" or
                           ((only or ranks) and
-                           (r["case"], r["ranks"], r["repeat"]) not in done)])
+                           (r["case"], r["ranks"], r["threads"], r["repeat"])
+                           not in done)])
 
 
 def run_full(ctx, ranks=2):
@@ -457,7 +526,7 @@ def run_full(ctx, ranks=2):
     run = bl.Run("full_compaction-1000_np%d" % ranks, SCENE_1000,
                  [("Output/Interval", "100")],
                  {"case": "compaction-1000", "disks": 1000, "ranks": ranks,
-                  "repeat": 0}, "full")
+                  "threads": 1, "repeat": 0}, "full")
     rec = finish(runner.run(run))
     old = read_csv(ctx.results_csv(NAME))
     write(ctx, [r for r in old if r["group"] != "full" or

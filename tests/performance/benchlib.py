@@ -294,7 +294,10 @@ class Runner:
             waited += 5
 
     def command(self, run, out_dir, extra_sets=()):
-        cmd = [self.exe, os.path.join(TOP, run.scene)]
+        # one thread per rank unless the run asks for more (run.params
+        # 'threads'): mpmcd's default takes the node's cores
+        cmd = [self.exe, os.path.join(TOP, run.scene),
+               "--threads", str(run.params.get("threads", 1))]
         sets = list(run.sets) + [("Output/Directory", out_dir),
                                  ("Output/Progress", "false"),
                                  ("Output/Timer summary", "true")]

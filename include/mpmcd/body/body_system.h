@@ -31,8 +31,10 @@ namespace mpmcd
    * the points and the bodies' nodal fields, the residual and the tangent,
    * its factorisation and the solves, for every body. Deformable and rigid
    * bodies are behind this one interface: whether a body is rigid is known
-   * here and nowhere else. The loop over the bodies is here too (where
-   * threads over bodies belong).
+   * here and nowhere else. The loops over the bodies are here too: the
+   * per-body work runs on threads over the bodies (for_each_index()), each
+   * body's sums in the same order whatever the number of threads, so that
+   * the results do not depend on it (doc/design.md, "Threads").
    *
    * The functions are grouped by the phase of the step they belong to;
    * each says in which file it is implemented.
@@ -167,6 +169,14 @@ namespace mpmcd
      */
     unsigned int
     assemble_and_factorise();
+
+    /**
+     * Whether the bodies' solves may run on threads, one body each: not
+     * with 'Solver/Linear solver = cg amg' (Trilinos' AMG is not known to be
+     * thread safe).
+     */
+    bool
+    solves_on_threads() const;
 
     /**
      * This rank's share of the solution of K x = f for body @p b (f
@@ -486,6 +496,14 @@ namespace mpmcd
     types::particle_index n_initial_particles = 0;
     /** Per point (by local index): its cell, nodes and shape functions. */
     std::vector<PointCache<dim>> cache;
+    /**
+     * Per body, the local indices of its points on this rank in the order
+     * of the particle handler (rebuilt with the cache): the loops over the
+     * points run body by body, a body on one thread.
+     */
+    std::vector<std::vector<unsigned int>> body_points;
+    /** This rank (asked once: the threads make no MPI call). */
+    unsigned int this_rank;
     /**
      * The global nodes of each point's shape functions (by local index),
      * from setup_body_dofs() to compute_point_cache().
