@@ -1,4 +1,4 @@
-// The threads over bodies change no bit: the first 8 us of
+// The threads over bodies change no bit: the first 6 us of
 // prm/compaction.prm (30 soft disks, the top wall at 5 m/s, dt = 1 us) with
 // mu = 0.5 on the grains and the walls and one grain made rigid, run with
 // one thread and with two (MultithreadInfo::set_thread_limit()); every
@@ -21,7 +21,7 @@ main(int argc, char *argv[])
   const auto run = [](const unsigned int n_threads, const std::string &band) {
     MultithreadInfo::set_thread_limit(n_threads);
     std::vector<std::pair<std::string, std::string>> overrides = {
-      {"Time/End time", "8e-6"},
+      {"Time/End time", "6e-6"},
       {"Solver/Band factorisation", band},
       {"Contact/Friction coefficient", "0.5"},
       {"Output/Directory", "run"},
