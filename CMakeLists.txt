@@ -26,11 +26,34 @@ project(mpmcd CXX)
 file(GLOB_RECURSE MPMCD_SOURCES "${CMAKE_SOURCE_DIR}/source/*.cc")
 list(REMOVE_ITEM MPMCD_SOURCES "${CMAKE_SOURCE_DIR}/source/main.cc")
 
+# The deal.II headers that mpmcd's own headers include, precompiled once for
+# the library and once for the tests (it halves the compile time of a test).
+set(MPMCD_PRECOMPILED_HEADERS
+  <deal.II/base/conditional_ostream.h> <deal.II/base/data_out_base.h>
+  <deal.II/base/exceptions.h> <deal.II/base/index_set.h>
+  <deal.II/base/logstream.h> <deal.II/base/mpi.h> <deal.II/base/numbers.h>
+  <deal.II/base/parameter_handler.h> <deal.II/base/point.h>
+  <deal.II/base/symmetric_tensor.h> <deal.II/base/tensor.h>
+  <deal.II/base/timer.h> <deal.II/base/types.h> <deal.II/base/utilities.h>
+  <deal.II/distributed/tria.h> <deal.II/fe/fe_q.h>
+  <deal.II/fe/mapping_cartesian.h> <deal.II/lac/dynamic_sparsity_pattern.h>
+  <deal.II/lac/full_matrix.h> <deal.II/lac/sparse_direct.h>
+  <deal.II/lac/sparse_matrix.h> <deal.II/lac/sparsity_pattern.h>
+  <deal.II/lac/trilinos_precondition.h>
+  <deal.II/lac/trilinos_sparse_matrix.h> <deal.II/lac/vector.h>
+  <deal.II/particles/particle_handler.h> <deal.II/particles/property_pool.h>)
+
 add_library(mpmcd_library SHARED ${MPMCD_SOURCES})
 set_target_properties(mpmcd_library PROPERTIES OUTPUT_NAME mpmcd)
 target_include_directories(mpmcd_library PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(mpmcd_library PRIVATE -Wall -Wextra)
 deal_ii_setup_target(mpmcd_library)
+target_precompile_headers(mpmcd_library PRIVATE ${MPMCD_PRECOMPILED_HEADERS})
+# overlap.cc configures Boost.Geometry (BOOST_GEOMETRY_NO_ROBUSTNESS) before
+# its first Boost include; deal.II's headers include Boost.Geometry too, so
+# the precompiled ones would come first and undo it.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/source/geometry/overlap.cc
+                            PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 # The band Cholesky calls LAPACK's dpbtrf, which deal.II has no wrapper for:
 # the LAPACK that Debian's alternatives select (OpenBLAS after scripts/setup).
 find_package(LAPACK REQUIRED)
@@ -46,4 +69,13 @@ target_link_libraries(mpmcd mpmcd_library)
 enable_testing()
 set(TEST_LIBRARIES mpmcd_library)
 set(TEST_TARGET mpmcd)
+# The tests' precompiled headers, built with the library (every test reuses
+# them: tests/CMakeLists.txt).
+if(NOT EXISTS ${CMAKE_BINARY_DIR}/test_headers.cc)
+  file(WRITE ${CMAKE_BINARY_DIR}/test_headers.cc "")
+endif()
+add_library(mpmcd_test_headers OBJECT ${CMAKE_BINARY_DIR}/test_headers.cc)
+deal_ii_setup_target(mpmcd_test_headers)
+target_precompile_headers(mpmcd_test_headers PRIVATE
+                          ${MPMCD_PRECOMPILED_HEADERS})
 add_subdirectory(tests)

@@ -1,13 +1,31 @@
 # Each category is a folder with <name>.cc or <name>.prm tests and their
 # <name>.output files, picked up by deal.II's DEAL_II_PICKUP_TESTS(); its
-# CMakeLists.txt then calls mpmcd_lock_test_variants().
+# CMakeLists.txt then calls mpmcd_setup_tests().
 
-# The variants of one test (<name>.release, <name>.mpirun=2.release) build
-# the same executable: never run them at the same time, or two builds of one
-# object file race under ctest -j. A variant on N ranks counts as N
-# processors for ctest -j. Call in a category's directory, after
-# DEAL_II_PICKUP_TESTS().
-function(mpmcd_lock_test_variants)
+# Call in a category's directory, after DEAL_II_PICKUP_TESTS().
+# - Every test executable is compiled with the precompiled deal.II headers of
+#   mpmcd_test_headers (the top CMakeLists.txt), not deal.II's empty
+#   interrupt_guard.cc.
+# - The variants of one test (<name>.release, <name>.mpirun=2.release) build
+#   the same executable: never run them at the same time, or two builds of
+#   one object file race under ctest -j. A variant on N ranks counts as N
+#   processors for ctest -j.
+function(mpmcd_setup_tests)
+  get_property(_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(_target ${_targets})
+    get_target_property(_type ${_target} TYPE)
+    if(_type STREQUAL "EXECUTABLE")
+      target_precompile_headers(${_target} REUSE_FROM mpmcd_test_headers)
+      get_target_property(_sources ${_target} SOURCES)
+      foreach(_source ${_sources})
+        if(_source MATCHES "interrupt_guard\\.cc$")
+          set_source_files_properties(${_source} PROPERTIES
+                                      SKIP_PRECOMPILE_HEADERS ON)
+        endif()
+      endforeach()
+    endif()
+  endforeach()
+
   get_property(_tests DIRECTORY PROPERTY TESTS)
   foreach(_test ${_tests})
     string(REGEX REPLACE "\\.(mpirun=[0-9]+\\.)?(release|debug)$" "" _base

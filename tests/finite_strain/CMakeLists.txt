@@ -1,2 +1,2 @@
 DEAL_II_PICKUP_TESTS()
-mpmcd_lock_test_variants()
+mpmcd_setup_tests()
