@@ -1,6 +1,7 @@
 #include <mpmcd/base/exact_sum.h>
 #include <mpmcd/base/exceptions.h>
 #include <mpmcd/body/body_system.h>
+#include <mpmcd/contact/walls.h>
 #include <mpmcd/time_integration/newmark.h>
 
 #include <deal.II/base/mpi.h>
@@ -8,6 +9,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 
 namespace mpmcd
 {
@@ -19,6 +22,56 @@ namespace mpmcd
              grid.cell_size() /
                (2. * parameters.bodies[b].points_per_direction) :
              0.;
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::set_walls(const Walls<dim> &walls)
+  {
+    this->walls = &walls;
+  }
+
+
+
+  template <int dim>
+  bool
+  BodySystem<dim>::point_domain_bounds(
+    const Point<dim>                       &x,
+    const double                            half_width,
+    std::array<std::array<double, 2>, dim> &bounds) const
+  {
+    // TEMPORARY (issue 23 measurements): the old behaviour on request.
+    static const bool disabled = std::getenv("MPMCD_NO_DOMAIN_CUT") != nullptr;
+    if (walls == nullptr || disabled)
+      return false;
+    bool cut = false;
+    for (unsigned int d = 0; d < dim; ++d)
+      bounds[d] = {{-std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity()}};
+    for (unsigned int w = 0; w < walls->n_walls(); ++w)
+      {
+        const Tensor<1, dim> &n     = parameters.walls[w].normal;
+        const Point<dim>     &plane = walls->state(w).point;
+        unsigned int          m     = 0;
+        for (unsigned int d = 1; d < dim; ++d)
+          if (std::abs(n[d]) > std::abs(n[m]))
+            m = d;
+        // The plane's coordinate m above or below x.
+        double y = plane[m];
+        for (unsigned int e = 0; e < dim; ++e)
+          if (e != m)
+            y -= n[e] * (x[e] - plane[e]) / n[m];
+        if (std::abs(x[m] - y) >= half_width)
+          continue;
+        cut = true;
+        if (n[m] > 0)
+          bounds[m][0] = std::max(bounds[m][0], y);
+        else
+          bounds[m][1] = std::min(bounds[m][1], y);
+      }
+    return cut;
   }
 
 
@@ -56,11 +109,16 @@ namespace mpmcd
         const auto         props = particle.get_properties();
         c.body = static_cast<unsigned int>(props[PointProperty<dim>::body_id]);
         ++n_local_points[c.body];
+        const double                           lp = point_half_width(c.body);
+        std::array<std::array<double, 2>, dim> bounds;
+        const bool                             cut =
+          lp > 0 && point_domain_bounds(particle.get_location(), lp, bounds);
         c.n_nodes = grid.point_support(particle.get_location(),
-                                       point_half_width(c.body),
+                                       lp,
                                        support_nodes[i],
                                        c.values,
-                                       c.gradients);
+                                       c.gradients,
+                                       cut ? &bounds : nullptr);
         local[c.body].insert(local[c.body].end(),
                              support_nodes[i].begin(),
                              support_nodes[i].begin() + c.n_nodes);

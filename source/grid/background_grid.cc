@@ -2,6 +2,7 @@
 
 #include <deal.II/grid/grid_generator.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mpmcd
@@ -297,6 +298,35 @@ namespace mpmcd
       else
         value = derivative = 0;
     }
+
+
+
+    /**
+     * The integral over x < t of the 1D Q1 hat of a node at 0 over cell
+     * size 1.
+     */
+    double
+    hat_integral(const double t)
+    {
+      if (t <= -1)
+        return 0;
+      if (t <= 0)
+        return 0.5 * (t + 1) * (t + 1);
+      if (t <= 1)
+        return 1 - 0.5 * (1 - t) * (1 - t);
+      return 1;
+    }
+
+
+
+    /**
+     * The 1D Q1 hat of a node at 0 over cell size 1.
+     */
+    double
+    hat(const double t)
+    {
+      return std::max(0., 1 - std::abs(t));
+    }
   } // namespace
 
 
@@ -304,11 +334,12 @@ namespace mpmcd
   template <int dim>
   unsigned int
   BackgroundGrid<dim>::point_support(
-    const Point<dim>                        &p,
-    const double                             lp,
-    std::array<NodeIndex, max_support>      &nodes,
-    std::array<double, max_support>         &values,
-    std::array<Tensor<1, dim>, max_support> &gradients) const
+    const Point<dim>                             &p,
+    const double                                  lp,
+    std::array<NodeIndex, max_support>           &nodes,
+    std::array<double, max_support>              &values,
+    std::array<Tensor<1, dim>, max_support>      &gradients,
+    const std::array<std::array<double, 2>, dim> *bounds) const
   {
     if (lp == 0)
       {
@@ -331,15 +362,36 @@ namespace mpmcd
     std::array<unsigned int, dim>                count;
     for (unsigned int d = 0; d < dim; ++d)
       {
-        const double x     = (p[d] - lower[d]) / h;
-        const long   first = std::max<long>(0, std::floor(x - lp / h));
-        const long   last =
-          std::min<long>(cells_per_direction[d], std::floor(x + lp / h) + 1);
-        count[d] = 0;
+        // The domain [a, b], cut to the bounds (only if the point's centre
+        // is within them).
+        double a = p[d] - lp, b = p[d] + lp;
+        bool   cut = false;
+        if (bounds != nullptr && p[d] > (*bounds)[d][0] &&
+            p[d] < (*bounds)[d][1])
+          {
+            cut = a < (*bounds)[d][0] || b > (*bounds)[d][1];
+            a   = std::max(a, (*bounds)[d][0]);
+            b   = std::min(b, (*bounds)[d][1]);
+          }
+        const long first = std::max<long>(0, std::floor((a - lower[d]) / h));
+        const long last  = std::min<long>(cells_per_direction[d],
+                                         std::floor((b - lower[d]) / h) + 1);
+        count[d]         = 0;
         for (long i = first; i <= last && count[d] < 3; ++i)
           {
             double value, derivative;
-            gimp_1d(p[d] - (lower[d] + i * h), h, lp, value, derivative);
+            if (cut)
+              {
+                const double node = lower[d] + i * h;
+                value             = h *
+                        (hat_integral((b - node) / h) -
+                         hat_integral((a - node) / h)) /
+                        (b - a);
+                derivative =
+                  (hat((b - node) / h) - hat((a - node) / h)) / (b - a);
+              }
+            else
+              gimp_1d(p[d] - (lower[d] + i * h), h, lp, value, derivative);
             // Weights below 1e-14 are dropped: a node that only round-off
             // puts into the support would carry no mass and no stiffness.
             if (value <= 1e-14)

@@ -44,6 +44,7 @@ namespace mpmcd
                  partition_weights[grid.cell_index(
                    grid.cell_coordinates(cell->center()))];
       });
+    bodies.set_walls(walls);
     bodies.seed();
     balance_load(true);
     bodies.initialize_rigid_bodies();

@@ -26,6 +26,9 @@ namespace mpmcd
   template <int dim>
   class ContactSet;
 
+  template <int dim>
+  class Walls;
+
   /**
    * All bodies of a scene and their material points: the transfers between
    * the points and the bodies' nodal fields, the residual and the tangent,
@@ -90,6 +93,16 @@ namespace mpmcd
      */
     void
     transfer_to_grid();
+
+    /**
+     * The walls that cut the GIMP points' domains: a point's domain ends at
+     * the plane of every wall it reaches (along the grid direction closest
+     * to the wall's normal), so that the nodes beyond a wall's cell get no
+     * share of a point, which would leave them a sliver of mass and
+     * stiffness free of any contact. Issue 23.
+     */
+    void
+    set_walls(const Walls<dim> &walls);
 
     /**
      * The weights that interpolate body @p b's nodal field at @p x: Q1 over
@@ -393,6 +406,15 @@ namespace mpmcd
     double
     point_half_width(const unsigned int b) const;
 
+    /**
+     * Per direction, the interval that the walls cut the domain of a point
+     * at @p x to (see set_walls()); false if no wall does.
+     */
+    bool
+    point_domain_bounds(const Point<dim>                       &x,
+                        const double                            half_width,
+                        std::array<std::array<double, 2>, dim> &bounds) const;
+
     /** Node numbering and owners (source/body/transfer.cc). */
     void
     setup_body_dofs();
@@ -497,6 +519,8 @@ namespace mpmcd
      * of assemble_tangents_exactly().
      */
     std::vector<Tensor<4, dim>> point_tangents;
+    /** See set_walls(). */
+    const Walls<dim> *walls = nullptr;
     /** See renew_all_tangents(). */
     bool renew_tangents = true;
     /** See n_tangent_factorisations(). */

@@ -186,13 +186,23 @@ namespace mpmcd
      * square [p - lp, p + lp]^dim: the Q1 functions averaged over the
      * domain, which are C1 in p and so do not jump when a point crosses a
      * grid line.
+     *
+     * With @p bounds, per direction d the interval that the domain is cut
+     * to (the walls', see BodySystem::set_walls()): where it cuts the
+     * domain, the values are the Q1 functions averaged over the cut domain
+     * [a, b] and the gradients (N(b) - N(a)) / (b - a), their average
+     * gradients, so that they still sum to one and reproduce a linear field
+     * and its gradient exactly, and a node beyond the wall's cell gets
+     * nothing. Where it does not, nothing changes.
      */
     unsigned int
-    point_support(const Point<dim>                        &p,
-                  const double                             half_width,
-                  std::array<NodeIndex, max_support>      &nodes,
-                  std::array<double, max_support>         &values,
-                  std::array<Tensor<1, dim>, max_support> &gradients) const;
+    point_support(
+      const Point<dim>                             &p,
+      const double                                  half_width,
+      std::array<NodeIndex, max_support>           &nodes,
+      std::array<double, max_support>              &values,
+      std::array<Tensor<1, dim>, max_support>      &gradients,
+      const std::array<std::array<double, 2>, dim> *bounds = nullptr) const;
 
   private:
     parallel::distributed::Triangulation<dim> triangulation;
