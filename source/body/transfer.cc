@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
 namespace mpmcd
@@ -42,9 +41,7 @@ namespace mpmcd
     const double                            half_width,
     std::array<std::array<double, 2>, dim> &bounds) const
   {
-    // TEMPORARY (issue 23 measurements): the old behaviour on request.
-    static const bool disabled = std::getenv("MPMCD_NO_DOMAIN_CUT") != nullptr;
-    if (walls == nullptr || disabled)
+    if (walls == nullptr)
       return false;
     bool cut = false;
     for (unsigned int d = 0; d < dim; ++d)
