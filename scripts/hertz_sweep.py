@@ -3,7 +3,7 @@
 
 Usage: /usr/bin/python3 scripts/hertz_sweep.py PLANE XI DT [--set "a=b" ...]
 Runs build/mpmcd, F as tests/hertz/hertz_common.h: the mean of the two plates'
-forces over the rows with d within 0.001 R of the target.
+forces over the rows with d within 0.001 R of the target (edges left out).
 """
 import csv, os, subprocess, sys, tempfile, time
 sys.path.insert(0, os.path.dirname(__file__))
@@ -29,7 +29,7 @@ Es = E if plane == "stress" else E / (1 - nu * nu)
 res = []
 for f in (0.005, 0.01, 0.015, 0.02):
     v = [0.5 * (float(r["wall_top_fy"]) - float(r["wall_bottom_fy"])) for r in rows
-         if abs(0.5 * float(r["wall_top_position"]) / R - f) <= 0.001]
+         if abs(0.5 * float(r["wall_top_position"]) / R - f) < 0.001 * (1 - 1e-6)]
     F = sum(v) / len(v)
     res.append(F / johnson.johnson_force(f * R, R, Es) - 1)
 print("%s xi=%g dt=%g %s: %s  (%.0f s)" % (plane, xi, dt, " ".join(extra),

@@ -11,7 +11,10 @@ namespace hertz
    * the samples with d within 0.001 R of the target. The scheme does not
    * damp the disk's elastic oscillations (started by contact nodes joining
    * the patch and by points crossing grid rows), so the quasi-static force
-   * that Johnson's law describes is the time average.
+   * that Johnson's law describes is the time average. The window's edges
+   * fall on samples (d = n 5e-5 R at dt = 1 us): they are left out, by a
+   * margin far above round-off, so that round-off does not decide whether
+   * they count (it moved F at d = 0.005 R by up to 0.6%).
    */
   inline double
   force_at(const mpmcd::Statistics &s, const double fraction)
@@ -21,7 +24,7 @@ namespace hertz
     for (unsigned int r = 0; r < s.n_rows(); ++r)
       {
         const double d = 0.5 * s.get("wall_top_position", r) / R;
-        if (std::abs(d - fraction) <= 0.001)
+        if (std::abs(d - fraction) < 0.001 * (1 - 1e-6))
           {
             sum += 0.5 * (s.get("wall_top_fy", r) - s.get("wall_bottom_fy", r));
             ++n;

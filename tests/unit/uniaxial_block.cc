@@ -7,11 +7,9 @@
 // uniform sigma_yy with sigma_xx = sigma_xy = 0. The block and the walls
 // start on grid lines; the moving wall then lies between them.
 //
-// The paper's linear shape functions (the default). uGIMP is not asserted
-// here: with a wall that cuts the domains of the points next to it, GIMP
-// gives nodes beyond the wall a sliver of mass, and the block is measured
-// 6-7% too soft (0.926 E plane stress, 0.937 E/(1-nu^2) plane strain);
-// doc/design.md records this as a known limitation of the option.
+// The paper's linear shape functions (the default). uGIMP, whose domains
+// the walls cut (issue 23; before, the block was 6-7% too soft with it), is
+// asserted in unit/uniaxial_block_gimp.
 //
 // The steps are long (1 ms) against the block's wave transit time (10 us)
 // so that the trapezoidal rule is in its quasi-static limit: inertia
