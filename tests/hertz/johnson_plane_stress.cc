@@ -1,6 +1,7 @@
 // Hertz contact of one disk between two plates in plane stress at
 // xi = 0.025 and dt = 1 us (GIMP shape functions): the plate force F(d) is
-// within 5% of Johnson's law for 0.005 R <= d <= 0.02 R, no material point
+// within 2.5% of Johnson's law for 0.005 R <= d <= 0.02 R (2.02% measured
+// after issue 23), no material point
 // passes a plate, and the run needs few Newton iterations.
 
 #include "hertz_common.h"
@@ -19,9 +20,9 @@ main(int argc, char *argv[])
       const double FJ = mpmcd_tests::johnson_force(f * hertz::R,
                                                    hertz::R,
                                                    hertz::e_star(plane));
-      deallog << "d = " << f << " R: F/F_Johnson - 1 within 5%" << std::endl;
+      deallog << "d = " << f << " R: F/F_Johnson - 1 within 2.5%" << std::endl;
       std::cerr << f << ' ' << F / FJ - 1 << std::endl;
-      mpmcd_tests::check("  F", std::abs(F / FJ - 1) < 0.05);
+      mpmcd_tests::check("  F", std::abs(F / FJ - 1) < 0.025);
     }
   double min_distance = 1, max_newton = 0;
   for (unsigned int r = 0; r < s.n_rows(); ++r)
