@@ -2,7 +2,6 @@
 #include <mpmcd/base/exceptions.h>
 #include <mpmcd/base/utilities.h>
 #include <mpmcd/body/body_system.h>
-#include <mpmcd/contact/walls.h>
 #include <mpmcd/time_integration/newmark.h>
 
 #include <deal.II/base/mpi.h>
@@ -22,54 +21,6 @@ namespace mpmcd
              grid.cell_size() /
                (2. * parameters.bodies[b].points_per_direction) :
              0.;
-  }
-
-
-
-  template <int dim>
-  void
-  BodySystem<dim>::set_walls(const Walls<dim> &walls)
-  {
-    this->walls = &walls;
-  }
-
-
-
-  template <int dim>
-  bool
-  BodySystem<dim>::point_domain_bounds(
-    const Point<dim>                       &x,
-    const double                            half_width,
-    std::array<std::array<double, 2>, dim> &bounds) const
-  {
-    if (walls == nullptr)
-      return false;
-    bool cut = false;
-    for (unsigned int d = 0; d < dim; ++d)
-      bounds[d] = {{-std::numeric_limits<double>::infinity(),
-                    std::numeric_limits<double>::infinity()}};
-    for (unsigned int w = 0; w < walls->n_walls(); ++w)
-      {
-        const Tensor<1, dim> &n     = parameters.walls[w].normal;
-        const Point<dim>     &plane = walls->state(w).point;
-        unsigned int          m     = 0;
-        for (unsigned int d = 1; d < dim; ++d)
-          if (std::abs(n[d]) > std::abs(n[m]))
-            m = d;
-        // The plane's coordinate m above or below x.
-        double y = plane[m];
-        for (unsigned int e = 0; e < dim; ++e)
-          if (e != m)
-            y -= n[e] * (x[e] - plane[e]) / n[m];
-        if (std::abs(x[m] - y) >= half_width)
-          continue;
-        cut = true;
-        if (n[m] > 0)
-          bounds[m][0] = std::max(bounds[m][0], y);
-        else
-          bounds[m][1] = std::min(bounds[m][1], y);
-      }
-    return cut;
   }
 
 

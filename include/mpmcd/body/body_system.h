@@ -82,6 +82,16 @@ namespace mpmcd
      */
     void
     initialize_rigid_bodies();
+
+    /**
+     * The walls that cut the GIMP points' domains: a point's domain ends at
+     * the plane of every wall it reaches (along the grid direction closest
+     * to the wall's normal), so that the nodes beyond a wall's cell get no
+     * share of a point, which would leave them a sliver of mass and
+     * stiffness free of any contact. Issue 23.
+     */
+    void
+    set_walls(const Walls<dim> &walls);
     /** @} */
 
     /** @name 1. Transfer to the grid (source/body/transfer.cc) */
@@ -96,15 +106,6 @@ namespace mpmcd
     void
     transfer_to_grid();
 
-    /**
-     * The walls that cut the GIMP points' domains: a point's domain ends at
-     * the plane of every wall it reaches (along the grid direction closest
-     * to the wall's normal), so that the nodes beyond a wall's cell get no
-     * share of a point, which would leave them a sliver of mass and
-     * stiffness free of any contact. Issue 23.
-     */
-    void
-    set_walls(const Walls<dim> &walls);
 
     /**
      * The weights that interpolate body @p b's nodal field at @p x: Q1 over
@@ -418,7 +419,8 @@ namespace mpmcd
 
     /**
      * Per direction, the interval that the walls cut the domain of a point
-     * at @p x to (see set_walls()); false if no wall does.
+     * at @p x to (see set_walls()); false if no wall does
+     * (source/body/seeding.cc).
      */
     bool
     point_domain_bounds(const Point<dim>                       &x,
