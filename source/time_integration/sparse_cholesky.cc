@@ -116,20 +116,27 @@ namespace mpmcd
 
 
   void
-  SparseCholesky::vmult(Vector<double> &x, const Vector<double> &f) const
+  SparseCholesky::solve(const std::vector<int> &systems,
+                        const Vector<double>   &f,
+                        Vector<double>         &x) const
   {
     Assert(data->factor != nullptr, ExcNotInitialized());
-    cholmod_common *c = &data->common;
     std::copy(f.begin(), f.end(), static_cast<double *>(data->rhs->x));
-    cholmod_solve2(CHOLMOD_A,
-                   data->factor,
-                   data->rhs,
-                   nullptr,
-                   &data->x,
-                   nullptr,
-                   &data->y,
-                   &data->e,
-                   c);
+    for (unsigned int k = 0; k < systems.size(); ++k)
+      {
+        // The result of one system is the right-hand side of the next.
+        if (k > 0)
+          std::swap(data->x, data->rhs);
+        cholmod_solve2(systems[k],
+                       data->factor,
+                       data->rhs,
+                       nullptr,
+                       &data->x,
+                       nullptr,
+                       &data->y,
+                       &data->e,
+                       &data->common);
+      }
     x.reinit(f.size(), true);
     const double *result = static_cast<const double *>(data->x->x);
     std::copy(result, result + f.size(), x.begin());
@@ -138,35 +145,19 @@ namespace mpmcd
 
 
   void
+  SparseCholesky::vmult(Vector<double> &x, const Vector<double> &f) const
+  {
+    solve({CHOLMOD_A}, f, x);
+  }
+
+
+
+  void
   SparseCholesky::forward_solve(Vector<double>       &y,
                                 const Vector<double> &f) const
   {
-    Assert(data->factor != nullptr, ExcNotInitialized());
-    cholmod_common *c = &data->common;
-    std::copy(f.begin(), f.end(), static_cast<double *>(data->rhs->x));
-    // P f into x, then L^{-1} of it.
-    cholmod_solve2(CHOLMOD_P,
-                   data->factor,
-                   data->rhs,
-                   nullptr,
-                   &data->x,
-                   nullptr,
-                   &data->y,
-                   &data->e,
-                   c);
-    std::swap(data->x, data->rhs);
-    cholmod_solve2(CHOLMOD_L,
-                   data->factor,
-                   data->rhs,
-                   nullptr,
-                   &data->x,
-                   nullptr,
-                   &data->y,
-                   &data->e,
-                   c);
-    y.reinit(f.size(), true);
-    const double *result = static_cast<const double *>(data->x->x);
-    std::copy(result, result + f.size(), y.begin());
+    // P f, then L^{-1} of it.
+    solve({CHOLMOD_P, CHOLMOD_L}, f, y);
   }
 
 

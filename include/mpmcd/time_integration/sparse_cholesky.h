@@ -5,6 +5,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <memory>
+#include <vector>
 
 namespace mpmcd
 {
@@ -68,6 +69,15 @@ namespace mpmcd
   private:
     /** CHOLMOD's workspace, the factor and the solve buffers. */
     struct Data;
+
+    /**
+     * x = the solution of CHOLMOD's systems @p systems (CHOLMOD_A, _P, _L,
+     * ...) one after another, starting from @p f.
+     */
+    void
+    solve(const std::vector<int> &systems,
+          const Vector<double>   &f,
+          Vector<double>         &x) const;
 
     /** Frees the factor (keeps the workspace). */
     void
