@@ -324,28 +324,39 @@ namespace mpmcd
       for (const auto &[dof, value] : rows[i])
         lowest = std::min(lowest, dof);
     // Only the entries of x_j at the rows' dofs are needed: the back
-    // substitution of a band factor stops at the lowest of them.
-    const BandCholesky *band = bodies[b].field.band.get();
-    Vector<double>      f(bodies[b].field.dofs.n_dofs()), x;
-    for (unsigned int j = 0; j < m_new; ++j)
+    // substitution of a band factor stops at the lowest of them. The band's
+    // back substitutions run four columns at a time.
+    const BandCholesky           *band  = bodies[b].field.band.get();
+    const unsigned int            nd    = bodies[b].field.dofs.n_dofs();
+    const unsigned int            block = (band != nullptr ? 4 : 1);
+    std::vector<Vector<double>>   x(block, Vector<double>(nd));
+    std::vector<Vector<double> *> x_pointers;
+    Vector<double>                f(nd);
+    for (unsigned int j0 = 0; j0 < m_new; j0 += block)
       {
-        f = 0;
-        for (const auto &[dof, value] : columns[j])
-          f[dof] += value;
+        const unsigned int n_j = std::min(block, m_new - j0);
+        x_pointers.clear();
+        for (unsigned int k = 0; k < n_j; ++k)
+          {
+            f = 0;
+            for (const auto &[dof, value] : columns[j0 + k])
+              f[dof] += value;
+            if (band != nullptr)
+              band->forward_solve(x[k], f);
+            else
+              solve_linear(b, f, x[k]);
+            x_pointers.push_back(&x[k]);
+          }
         if (band != nullptr)
-          {
-            band->forward_solve(x, f);
-            band->backward_solve(x, lowest);
-          }
-        else
-          solve_linear(b, f, x);
-        for (unsigned int i = 0; i < m; ++i)
-          {
-            double value = 0;
-            for (const auto &[dof, w] : rows[i])
-              value += w * x[dof];
-            values[i * m_new + j] = value;
-          }
+          band->backward_solve(x_pointers, lowest);
+        for (unsigned int k = 0; k < n_j; ++k)
+          for (unsigned int i = 0; i < m; ++i)
+            {
+              double value = 0;
+              for (const auto &[dof, w] : rows[i])
+                value += w * x[k][dof];
+              values[i * m_new + j0 + k] = value;
+            }
       }
   }
 

@@ -218,6 +218,46 @@ namespace mpmcd
 
 
 
+  void
+  BandCholesky::backward_solve(const std::vector<Vector<double> *> &x,
+                               const unsigned int                   first) const
+  {
+    const std::size_t  ldab    = kd + 1;
+    const unsigned int n_x     = x.size();
+    unsigned int       k_start = 0;
+    for (; k_start + 4 <= n_x; k_start += 4)
+      {
+        double *const x0 = x[k_start]->begin();
+        double *const x1 = x[k_start + 1]->begin();
+        double *const x2 = x[k_start + 2]->begin();
+        double *const x3 = x[k_start + 3]->begin();
+        for (unsigned int k = 0; k < 4; ++k)
+          AssertDimension(x[k_start + k]->size(), n_rows);
+        for (unsigned int j = n_rows; j-- > first;)
+          {
+            const double *const column = band.data() + j * ldab;
+            const unsigned int  m      = std::min(kd, n_rows - 1 - j);
+            double              s0 = x0[j], s1 = x1[j], s2 = x2[j], s3 = x3[j];
+            for (unsigned int i = 1; i <= m; ++i)
+              {
+                const double c = column[i];
+                s0 -= c * x0[j + i];
+                s1 -= c * x1[j + i];
+                s2 -= c * x2[j + i];
+                s3 -= c * x3[j + i];
+              }
+            x0[j] = s0 / column[0];
+            x1[j] = s1 / column[0];
+            x2[j] = s2 / column[0];
+            x3[j] = s3 / column[0];
+          }
+      }
+    for (; k_start < n_x; ++k_start)
+      backward_solve(*x[k_start], first);
+  }
+
+
+
   unsigned int
   BandCholesky::forward_solve(Vector<double> &y, const Vector<double> &f) const
   {

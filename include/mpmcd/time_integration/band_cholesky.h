@@ -71,6 +71,17 @@ namespace mpmcd
     backward_solve(Vector<double> &x, const unsigned int first = 0) const;
 
     /**
+     * backward_solve(*x[k], first) for each k, four vectors at a time:
+     * their substitutions run side by side, so that the processor overlaps
+     * the four chains of dependent multiply-adds that one substitution is.
+     * Each vector sees the same operations in the same order as alone, so
+     * the result is the same to the bit.
+     */
+    void
+    backward_solve(const std::vector<Vector<double> *> &x,
+                   const unsigned int                   first = 0) const;
+
+    /**
      * Size of the matrix.
      */
     unsigned int
