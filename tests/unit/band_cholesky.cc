@@ -5,6 +5,8 @@
 //    the half bandwidth is the pattern's, K x = f to 1e-12, and the
 //    forward half gives f_1 . K^{-1} f_2 = y_1 . y_2 to 1e-12, y starting
 //    at f's first nonzero;
+//  * the back substitution of several vectors at once (six: a block of four
+//    and two alone, stopping at row 30) gives the bits of each alone;
 //  * a diagonal matrix is solved to round-off (x = f / d to 4e-16);
 //  * a matrix that is not symmetric, or not positive definite, is refused,
 //    so that the caller falls back to the sparse LU;
@@ -81,6 +83,25 @@ namespace
       leading_zeros = leading_zeros && y1[i] == 0;
     mpmcd_tests::check("forward solve starts at the first nonzero (40, 95)",
                        first1 == 40 && first2 == 95 && leading_zeros);
+
+    std::vector<Vector<double>>   alone(6, Vector<double>(K.m()));
+    std::vector<Vector<double>>   together(6);
+    std::vector<Vector<double> *> pointers;
+    for (unsigned int k = 0; k < 6; ++k)
+      {
+        for (auto &v : alone[k])
+          v = u(rng);
+        together[k] = alone[k];
+        pointers.push_back(&together[k]);
+        L.backward_solve(alone[k], 30);
+      }
+    L.backward_solve(pointers, 30);
+    bool same_bits = true;
+    for (unsigned int k = 0; k < 6; ++k)
+      for (unsigned int i = 0; i < K.m(); ++i)
+        same_bits = same_bits && together[k][i] == alone[k][i];
+    mpmcd_tests::check("six back substitutions at once = each alone (bits)",
+                       same_bits);
   }
 
 
