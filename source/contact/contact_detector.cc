@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/contact/contact_detector.h>
 #include <mpmcd/geometry/contact_frame.h>
 
@@ -5,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <tuple>
 
 namespace mpmcd
@@ -27,16 +29,18 @@ namespace mpmcd
     contacts.clear();
     const unsigned int nb = bodies.n_bodies();
     // The outlines' segments on buckets of a cell: a gap query looks at the
-    // segments within two cells first.
+    // segments within two cells first. Built body by body on threads.
     searches.clear();
     within_a_cell.assign(nb, false);
     if (nb > 1 || walls.n_walls() > 0)
-      for (unsigned int b = 0; b < nb; ++b)
-        {
-          searches.emplace_back(bodies.body(b).outline, grid.cell_size());
+      {
+        std::vector<std::optional<OutlineSearch<dim>>> built(nb);
+        std::vector<char>                              small(nb, 0);
+        for_each_index(nb, [&](const unsigned int b) {
+          built[b].emplace(bodies.body(b).outline, grid.cell_size());
           const auto &markers = bodies.body(b).outline.markers();
           if (markers.empty())
-            continue;
+            return;
           Point<dim> lo = markers[0], hi = markers[0];
           for (const auto &x : markers)
             for (unsigned int d = 0; d < dim; ++d)
@@ -44,17 +48,34 @@ namespace mpmcd
                 lo[d] = std::min(lo[d], x[d]);
                 hi[d] = std::max(hi[d], x[d]);
               }
-          bool small = true;
+          bool fits = true;
           for (unsigned int d = 0; d < dim; ++d)
-            small = small && hi[d] - lo[d] < grid.cell_size();
-          within_a_cell[b] = small;
-        }
-    for (unsigned int b = 0; b < nb; ++b)
-      for (unsigned int w = 0; w < walls.n_walls(); ++w)
-        if (parameters.contact.wall_contacts == WallContacts::outline)
-          find_wall_outline_contacts(bodies, walls, b, w, contacts);
-        else
-          find_wall_contacts(bodies, walls, b, w, contacts);
+            fits = fits && hi[d] - lo[d] < grid.cell_size();
+          small[b] = fits;
+        });
+        searches.reserve(nb);
+        for (unsigned int b = 0; b < nb; ++b)
+          {
+            searches.push_back(std::move(*built[b]));
+            within_a_cell[b] = small[b];
+          }
+      }
+
+    // The wall contacts of each body into its own set, on threads; then
+    // appended in the order of the bodies.
+    if (walls.n_walls() > 0)
+      {
+        std::vector<ContactSet<dim>> at_walls(nb);
+        for_each_index(nb, [&](const unsigned int b) {
+          for (unsigned int w = 0; w < walls.n_walls(); ++w)
+            if (parameters.contact.wall_contacts == WallContacts::outline)
+              find_wall_outline_contacts(bodies, walls, b, w, at_walls[b]);
+            else
+              find_wall_contacts(bodies, walls, b, w, at_walls[b]);
+        });
+        for (auto &set : at_walls)
+          contacts.append(set);
+      }
     // No contact search with one body.
     if (nb > 1)
       find_body_contacts(bodies, contacts);
@@ -274,16 +295,65 @@ namespace mpmcd
   ContactDetector<dim>::find_body_contacts(const BodySystem<dim> &bodies,
                                            ContactSet<dim>       &contacts)
   {
-    const double h = grid.cell_size();
-
     // Every (node, body, compact node) where a body has mass, grouped by
     // node: the search costs what the bodies' own nodes cost.
-    std::vector<std::tuple<NodeIndex, unsigned int, unsigned int>> entries;
+    std::vector<NodeEntry> entries;
     for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
       for (unsigned int k = 0; k < bodies.body(b).field.dofs.n_nodes(); ++k)
         if (bodies.body(b).field.mass[k * dim] > 0)
           entries.emplace_back(bodies.body(b).field.dofs.global_node(k), b, k);
     std::sort(entries.begin(), entries.end());
+
+    // The nodes where two or more bodies have mass, [first, last) in the
+    // entries; their pairs on threads, a fixed number of nodes per task,
+    // each task into its own set, appended in the order of the nodes: the
+    // contacts and their order do not depend on the threads.
+    std::vector<std::pair<unsigned int, unsigned int>> shared;
+    for (unsigned int first = 0; first < entries.size();)
+      {
+        unsigned int last = first + 1;
+        while (last < entries.size() &&
+               std::get<0>(entries[last]) == std::get<0>(entries[first]))
+          ++last;
+        if (last - first > 1)
+          shared.emplace_back(first, last);
+        first = last;
+      }
+    const unsigned int nodes_per_task = 32;
+    const unsigned int n_tasks =
+      (shared.size() + nodes_per_task - 1) / nodes_per_task;
+    std::vector<ContactSet<dim>> found(n_tasks);
+    for_each_index(n_tasks, [&](const unsigned int t) {
+      std::vector<unsigned int> near_a, near_b;
+      const unsigned int        end =
+        std::min<unsigned int>(shared.size(), (t + 1) * nodes_per_task);
+      for (unsigned int i = t * nodes_per_task; i < end; ++i)
+        find_node_contacts(bodies,
+                           entries,
+                           shared[i].first,
+                           shared[i].second,
+                           near_a,
+                           near_b,
+                           found[t]);
+    });
+    for (auto &set : found)
+      contacts.append(set);
+  }
+
+
+
+  template <int dim>
+  void
+  ContactDetector<dim>::find_node_contacts(
+    const BodySystem<dim>        &bodies,
+    const std::vector<NodeEntry> &entries,
+    const unsigned int            first,
+    const unsigned int            last,
+    std::vector<unsigned int>    &near_a,
+    std::vector<unsigned int>    &near_b,
+    ContactSet<dim>              &contacts) const
+  {
+    const double h = grid.cell_size();
 
     // The gap queries: the segments within 'radius' of the node, cut to the
     // strip of the patch's lines, n_side lines on each side of the node's,
@@ -295,7 +365,6 @@ namespace mpmcd
     const double       sure       = radius - half_width;
     const unsigned int n_side     = static_cast<unsigned int>(
       std::ceil(parameters.contact.gap_patch / 0.25 - 1e-9));
-    std::vector<unsigned int> near_a, near_b;
 
     // The unit outward normal of body b at compact node k, or zero.
     const auto outward = [&](const unsigned int b, const unsigned int k) {
@@ -306,90 +375,80 @@ namespace mpmcd
       return norm > 0 ? Tensor<1, dim>(g / norm) : Tensor<1, dim>();
     };
 
-    for (unsigned int first = 0; first < entries.size();)
-      {
-        unsigned int last = first + 1;
-        while (last < entries.size() &&
-               std::get<0>(entries[last]) == std::get<0>(entries[first]))
-          ++last;
-        const NodeIndex  node = std::get<0>(entries[first]);
-        const Point<dim> x    = grid.node_location(node);
+    const NodeIndex  node = std::get<0>(entries[first]);
+    const Point<dim> x    = grid.node_location(node);
 
-        // Every pair of bodies with mass here: the normal points from b into
-        // a, i.e. along b's outward normal and against a's.
-        for (unsigned int i = first; i < last; ++i)
-          for (unsigned int j = i + 1; j < last; ++j)
+    // Every pair of bodies with mass here: the normal points from b into
+    // a, i.e. along b's outward normal and against a's.
+    for (unsigned int i = first; i < last; ++i)
+      for (unsigned int j = i + 1; j < last; ++j)
+        {
+          const auto [node_a, a, k_a] = entries[i];
+          const auto [node_b, b, k_b] = entries[j];
+          (void)node_a;
+          (void)node_b;
+          Tensor<1, dim> n    = outward(b, k_b) - outward(a, k_a);
+          const double   norm = n.norm();
+          if (norm < 1e-12)
+            continue;
+          n /= norm;
+
+          // Activation by the geometric gap between the outlines.
+          // Only the segments that a line of the patch can cross.
+          search[a].segments_near(x, radius, near_a);
+          search[b].segments_near(x, radius, near_b);
+          search[a].keep_in_strip(x, n, half_width, near_a);
+          search[b].keep_in_strip(x, n, half_width, near_b);
+          const double t_a = search[a].nearest_crossing(x, n, near_a, radius);
+          const double t_b = search[b].nearest_crossing(x, n, near_b, radius);
+          // A body within a cell can lie between the node's line and the
+          // next grid line, missed by the line: then the patch's lines
+          // alone measure the gap, so that bodies that share the node are
+          // not missed. (A larger body is always crossed by the line of
+          // some node it shares: its pairs keep the node's line.)
+          const bool crossed = std::isfinite(t_a) && std::isfinite(t_b);
+          if (!crossed && !((std::isfinite(t_a) || within_a_cell[a]) &&
+                            (std::isfinite(t_b) || within_a_cell[b])))
+            continue;
+          double gap =
+            crossed ? t_a - t_b : std::numeric_limits<double>::infinity();
+          // Over the node's patch: the smallest gap on lines a quarter
+          // of a cell apart up to +- 'Gap patch' cells along the
+          // tangent.
+          if (parameters.contact.gap_patch > 0)
             {
-              const auto [node_a, a, k_a] = entries[i];
-              const auto [node_b, b, k_b] = entries[j];
-              (void)node_a;
-              (void)node_b;
-              Tensor<1, dim> n    = outward(b, k_b) - outward(a, k_a);
-              const double   norm = n.norm();
-              if (norm < 1e-12)
-                continue;
-              n /= norm;
-
-              // Activation by the geometric gap between the outlines.
-              // Only the segments that a line of the patch can cross.
-              search[a].segments_near(x, radius, near_a);
-              search[b].segments_near(x, radius, near_b);
-              search[a].keep_in_strip(x, n, half_width, near_a);
-              search[b].keep_in_strip(x, n, half_width, near_b);
-              const double t_a =
-                search[a].nearest_crossing(x, n, near_a, radius);
-              const double t_b =
-                search[b].nearest_crossing(x, n, near_b, radius);
-              // A body within a cell can lie between the node's line and the
-              // next grid line, missed by the line: then the patch's lines
-              // alone measure the gap, so that bodies that share the node are
-              // not missed. (A larger body is always crossed by the line of
-              // some node it shares: its pairs keep the node's line.)
-              const bool crossed = std::isfinite(t_a) && std::isfinite(t_b);
-              if (!crossed && !((std::isfinite(t_a) || within_a_cell[a]) &&
-                                (std::isfinite(t_b) || within_a_cell[b])))
-                continue;
-              double gap =
-                crossed ? t_a - t_b : std::numeric_limits<double>::infinity();
-              // Over the node's patch: the smallest gap on lines a quarter
-              // of a cell apart up to +- 'Gap patch' cells along the
-              // tangent.
-              if (parameters.contact.gap_patch > 0)
-                {
-                  const Tensor<1, dim> tangent = ContactFrame<dim>::tangent(n);
-                  for (unsigned int k = 1; k <= n_side; ++k)
-                    for (const double side : {-1., 1.})
-                      {
-                        const Point<dim> y =
-                          x + side * k * parameters.contact.gap_patch / n_side *
-                                h * tangent;
-                        const double s_a =
-                          search[a].nearest_crossing(y, n, near_a, sure);
-                        const double s_b =
-                          search[b].nearest_crossing(y, n, near_b, sure);
-                        if (std::isfinite(s_a) && std::isfinite(s_b))
-                          gap = std::min(gap, s_a - s_b);
-                      }
-                }
-              if (!std::isfinite(gap) ||
-                  gap > parameters.contact.activation_distance * h)
-                continue;
-
-              ContactPoint<dim> contact;
-              contact.set(a,
-                          b,
-                          numbers::invalid_unsigned_int,
-                          x,
-                          n,
-                          gap,
-                          parameters.contact.body_friction,
-                          std::make_tuple(a, b, node));
-              contact.nodes_a.emplace_back(k_a, 1.);
-              contact.nodes_b.emplace_back(k_b, 1.);
-              contacts.add(contact);
+              const Tensor<1, dim> tangent = ContactFrame<dim>::tangent(n);
+              for (unsigned int k = 1; k <= n_side; ++k)
+                for (const double side : {-1., 1.})
+                  {
+                    const Point<dim> y = x + side * k *
+                                               parameters.contact.gap_patch /
+                                               n_side * h * tangent;
+                    const double s_a =
+                      search[a].nearest_crossing(y, n, near_a, sure);
+                    const double s_b =
+                      search[b].nearest_crossing(y, n, near_b, sure);
+                    if (std::isfinite(s_a) && std::isfinite(s_b))
+                      gap = std::min(gap, s_a - s_b);
+                  }
             }
-        first = last;
-      }
+          if (!std::isfinite(gap) ||
+              gap > parameters.contact.activation_distance * h)
+            continue;
+
+          ContactPoint<dim> contact;
+          contact.set(a,
+                      b,
+                      numbers::invalid_unsigned_int,
+                      x,
+                      n,
+                      gap,
+                      parameters.contact.body_friction,
+                      std::make_tuple(a, b, node));
+          contact.nodes_a.emplace_back(k_a, 1.);
+          contact.nodes_b.emplace_back(k_b, 1.);
+          contacts.add(contact);
+        }
   }
 
 

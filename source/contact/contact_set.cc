@@ -3,6 +3,7 @@
 #include <mpmcd/geometry/contact_frame.h>
 
 #include <algorithm>
+#include <utility>
 
 namespace mpmcd
 {
@@ -44,6 +45,8 @@ namespace mpmcd
   ContactSet<dim>::clear()
   {
     contacts.clear();
+    for (auto &list : by_body)
+      list.clear();
     n_sweeps = 0;
   }
 
@@ -54,6 +57,37 @@ namespace mpmcd
   ContactSet<dim>::add(const ContactPoint<dim> &contact)
   {
     contacts.push_back(contact);
+    index_last();
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::append(ContactSet<dim> &other)
+  {
+    for (auto &contact : other.contacts)
+      {
+        contacts.push_back(std::move(contact));
+        index_last();
+      }
+    other.clear();
+  }
+
+
+
+  template <int dim>
+  void
+  ContactSet<dim>::index_last()
+  {
+    const unsigned int c = contacts.size() - 1;
+    for (const unsigned int b : {contacts[c].body_a, contacts[c].body_b})
+      if (b != numbers::invalid_unsigned_int)
+        {
+          if (b >= by_body.size())
+            by_body.resize(b + 1);
+          by_body[b].push_back(c);
+        }
   }
 
 
@@ -123,12 +157,12 @@ namespace mpmcd
                                 Vector<double>       &nodal) const
   {
     nodal.reinit(n_dofs);
-    for (unsigned int c = 0; c < contacts.size(); ++c)
+    if (b >= by_body.size())
+      return;
+    for (const unsigned int c : by_body[b])
       {
         const ContactPoint<dim> &contact = contacts[c];
-        if (contact.body_a != b && contact.body_b != b)
-          continue;
-        const Tensor<1, dim> f =
+        const Tensor<1, dim>     f =
           forces[2 * c] * contact.normal + forces[2 * c + 1] * contact.tangent;
         const bool  on_a  = contact.body_a == b;
         const auto &nodes = on_a ? contact.nodes_a : contact.nodes_b;

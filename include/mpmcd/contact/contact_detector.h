@@ -8,6 +8,7 @@
 #include <mpmcd/grid/background_grid.h>
 #include <mpmcd/scene/parameters.h>
 
+#include <tuple>
 #include <vector>
 
 namespace mpmcd
@@ -71,6 +72,24 @@ namespace mpmcd
     void
     find_body_contacts(const BodySystem<dim> &bodies,
                        ContactSet<dim>       &contacts);
+
+    /** A body's node with mass: (grid node, body, the body's compact node). */
+    using NodeEntry = std::tuple<NodeIndex, unsigned int, unsigned int>;
+
+    /**
+     * The candidates of find_body_contacts() at one grid node, whose bodies
+     * are @p entries[first] to @p entries[last - 1] (sorted), into
+     * @p contacts; @p near_a and @p near_b are scratch space. Reads only, so
+     * that nodes can be done on threads at once.
+     */
+    void
+    find_node_contacts(const BodySystem<dim>        &bodies,
+                       const std::vector<NodeEntry> &entries,
+                       const unsigned int            first,
+                       const unsigned int            last,
+                       std::vector<unsigned int>    &near_a,
+                       std::vector<unsigned int>    &near_b,
+                       ContactSet<dim>              &contacts) const;
 
     /** The scene. */
     const Parameters<dim> &parameters;

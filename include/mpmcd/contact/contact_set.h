@@ -107,6 +107,13 @@ namespace mpmcd
     void
     add(const ContactPoint<dim> &contact);
 
+    /**
+     * Move the contact points of @p other to the end of these, in their
+     * order (@p other is left without contact points).
+     */
+    void
+    append(ContactSet<dim> &other);
+
     /** Number of contact points. */
     unsigned int
     n_contacts() const;
@@ -241,6 +248,14 @@ namespace mpmcd
   private:
     /** See points(). */
     std::vector<ContactPoint<dim>> contacts;
+    /**
+     * Per body, its contacts (as body a or b) in increasing order, so that
+     * nodal_forces() visits only those.
+     */
+    std::vector<std::vector<unsigned int>> by_body;
+    /** Enter the last contact point in by_body. */
+    void
+    index_last();
     /** See problem(). */
     ContactProblem contact_problem;
     /** See forces(). */
