@@ -71,6 +71,24 @@ namespace mpmcd
                                            ContactSet<dim>       &contacts)
   {
     AssertThrow(dim == 2, ExcNotImplemented());
+    if (parameters.contact.wall_contacts == WallContacts::lines_and_outline)
+      {
+        find_wall_line_and_outline_contacts(bodies, walls, b, w, contacts);
+        return;
+      }
+    find_wall_line_contacts(bodies, walls, b, w, contacts);
+  }
+
+
+
+  template <int dim>
+  void
+  ContactDetector<dim>::find_wall_line_contacts(const BodySystem<dim> &bodies,
+                                                const Walls<dim>      &walls,
+                                                const unsigned int     b,
+                                                const unsigned int     w,
+                                                ContactSet<dim>       &contacts)
+  {
     const WallParameters<dim> &wall  = parameters.walls[w];
     const BodyField<dim>      &field = bodies.body(b).field;
     if (field.dofs.n_nodes() == 0)
@@ -210,6 +228,101 @@ namespace mpmcd
                                       NodeIndex((first + l) * per_cell + q)));
           contacts.add(contact);
         }
+  }
+
+
+
+  template <int dim>
+  void
+  ContactDetector<dim>::find_wall_line_and_outline_contacts(
+    const BodySystem<dim> &bodies,
+    const Walls<dim>      &walls,
+    const unsigned int     b,
+    const unsigned int     w,
+    ContactSet<dim>       &contacts)
+  {
+    const WallParameters<dim> &wall = parameters.walls[w];
+    if (bodies.body(b).field.dofs.n_nodes() == 0)
+      return;
+    const double         h     = grid.cell_size();
+    const Point<dim>     plane = walls.state(w).point;
+    const Tensor<1, dim> n     = wall.normal;
+    const unsigned int   a     = std::abs(n[1]) >= std::abs(n[0]) ? 0 : 1;
+
+    // The contacts at the grid lines, and each line's gap.
+    ContactSet<dim> lines;
+    find_wall_line_contacts(bodies, walls, b, w, lines);
+    const unsigned int     per_cell = parameters.contact.wall_points_per_cell;
+    std::map<long, double> line_gap;
+    for (const auto &contact : lines.points())
+      {
+        contacts.add(contact);
+        const NodeIndex k = std::get<2>(contact.key);
+        if (k % per_cell == 0)
+          line_gap[long(k / per_cell)] = contact.gap;
+      }
+    const auto gap_at = [&](const long line) {
+      const auto it = line_gap.find(line);
+      return it == line_gap.end() ? std::numeric_limits<double>::infinity() :
+                                    it->second;
+    };
+
+    // Between two lines, the marker closest to the wall.
+    const auto &markers = bodies.body(b).outline.markers();
+    std::map<long, std::pair<double, unsigned int>> closest;
+    for (unsigned int i = 0; i < markers.size(); ++i)
+      {
+        const double gap = (markers[i] - plane) * n;
+        if (gap > parameters.contact.activation_distance * h)
+          continue;
+        const long strip = static_cast<long>(
+          std::floor((markers[i][a] - grid.lower_corner()[a]) / h));
+        const auto it = closest.find(strip);
+        if (it == closest.end() || gap < it->second.first)
+          closest[strip] = {gap, i};
+      }
+    // Gaps within this of each other are equal (round-off of the lines'
+    // crossings and of a contact's closure).
+    const double tie   = 1e-4 * h;
+    const double allow = parameters.contact.wall_sag_allowance;
+    for (const auto &[strip, entry] : closest)
+      {
+        const auto [gap, i] = entry;
+        // Where the outline touches the wall at both lines, it is held
+        // there: the outline between them (its curvature, which the nodal
+        // field cannot flatten) is left inside the wall.
+        const double g0 = gap_at(strip), g1 = gap_at(strip + 1);
+        if (std::max(g0, g1) <= std::max(gap, 0.) + tie)
+          continue;
+        // Otherwise a contact at the marker if it is closer to the wall
+        // than both lines, less the allowed part of the outline's sagitta
+        // below the chord between the lines' crossings.
+        double allowed_gap = gap;
+        if (std::isfinite(g0) && std::isfinite(g1))
+          {
+            const double s =
+              (markers[i][a] - grid.lower_corner()[a]) / h - strip;
+            allowed_gap += allow * std::max(0., (1 - s) * g0 + s * g1 - gap);
+          }
+        if (allowed_gap >= std::min(g0, g1) - tie)
+          continue;
+        ContactPoint<dim> contact;
+        bodies.interpolation_weights(b, markers[i], contact.nodes_a);
+        if (contact.nodes_a.empty())
+          continue;
+        contact.set(b,
+                    numbers::invalid_unsigned_int,
+                    w,
+                    markers[i],
+                    n,
+                    allowed_gap,
+                    wall.friction,
+                    std::make_tuple(b,
+                                    bodies.n_bodies() + w,
+                                    NodeIndex(per_cell * (grid.n_cells(a) + 2) +
+                                              strip)));
+        contacts.add(contact);
+      }
   }
 
 

@@ -100,6 +100,17 @@ namespace mpmcd
         "two crossings'), so that a curved body cannot sag between grid "
         "lines; 1 puts contacts at the grid lines only.");
       prm.declare_entry(
+        "Wall sag allowance",
+        "0",
+        Patterns::Double(0, 1),
+        "With 'Wall contacts = lines and outline': how much of the outline "
+        "between two grid lines may lie inside the wall, as a fraction of "
+        "its sagitta below the chord between the lines' crossings. 0: none "
+        "(a contact at the marker closest to the wall wherever it is closer "
+        "than both lines); 1: all of it (the 'grid lines' contacts alone "
+        "where the body reaches both lines). See doc/design.md, 'One "
+        "wall-contact rule'.");
+      prm.declare_entry(
         "Outline spacing",
         "0.125",
         Patterns::Double(0),
@@ -120,13 +131,16 @@ namespace mpmcd
       prm.declare_entry(
         "Wall contacts",
         "grid lines",
-        Patterns::Selection("grid lines|outline"),
+        Patterns::Selection("grid lines|outline|lines and outline"),
         "Where a body touches a wall: 'outline' at each outline marker near "
         "the wall (gap: the marker's distance to the plane; velocity: the "
         "body's, interpolated at the marker); 'grid lines' where the wall "
         "crosses the grid lines most perpendicular to it (gap: along the "
         "normal to the outline; velocity interpolated between the nodes on "
-        "either side of the wall).");
+        "either side of the wall); 'lines and outline' (a diagnostic, "
+        "doc/design.md) those of 'grid lines' and, between two lines, one "
+        "at the marker closest to the wall where it is closer than both "
+        "lines by more than 'Wall sag allowance' allows.");
       prm.declare_entry("Friction coefficient",
                         "0",
                         Patterns::Double(0),
@@ -163,7 +177,9 @@ namespace mpmcd
     wall_contacts =
       parse_option<WallContacts>(prm.get("Wall contacts"),
                                  {{"grid lines", WallContacts::grid_lines},
-                                  {"outline", WallContacts::outline}},
+                                  {"outline", WallContacts::outline},
+                                  {"lines and outline",
+                                   WallContacts::lines_and_outline}},
                                  "Contact/Wall contacts");
     outline_spacing = prm.get_double("Outline spacing");
     outline_motion =
@@ -172,6 +188,7 @@ namespace mpmcd
                                    {"points", OutlineMotion::points}},
                                   "Contact/Outline motion");
     wall_points_per_cell = prm.get_integer("Wall points per cell");
+    wall_sag_allowance   = prm.get_double("Wall sag allowance");
     prm.leave_subsection();
     require(outline_spacing > 0,
             "Parameter 'Contact/Outline spacing' must be positive.");

@@ -52,6 +52,17 @@ namespace mpmcd
                        ContactSet<dim>       &contacts);
 
     /**
+     * The contacts of find_wall_contacts() with 'Contact/Wall contacts =
+     * grid lines'.
+     */
+    void
+    find_wall_line_contacts(const BodySystem<dim> &bodies,
+                            const Walls<dim>      &walls,
+                            const unsigned int     b,
+                            const unsigned int     w,
+                            ContactSet<dim>       &contacts);
+
+    /**
      * Contacts between body @p b and wall @p w on the body's outline: one at
      * the marker closest to the wall in every cell with markers within the
      * activation distance.
@@ -62,6 +73,23 @@ namespace mpmcd
                                const unsigned int     b,
                                const unsigned int     w,
                                ContactSet<dim>       &contacts);
+
+    /**
+     * Contacts between body @p b and wall @p w ('Contact/Wall contacts =
+     * lines and outline'): those of find_wall_contacts() at the grid lines,
+     * and between two neighbouring lines one at the outline's marker
+     * closest to the wall if it is closer than both lines' gaps (and than
+     * the wall, where the outline crosses it), with the body's velocity
+     * interpolated at the marker. A body that touches the wall over several
+     * lines is held at the lines only; one that touches it between two
+     * lines (a rolling disk) at its closest marker, which moves with it.
+     */
+    void
+    find_wall_line_and_outline_contacts(const BodySystem<dim> &bodies,
+                                        const Walls<dim>      &walls,
+                                        const unsigned int     b,
+                                        const unsigned int     w,
+                                        ContactSet<dim>       &contacts);
 
     /**
      * Contacts between bodies: at every node where two or more bodies have

@@ -62,7 +62,12 @@ namespace mpmcd
     /** Where the wall crosses the grid lines ("grid lines"). */
     grid_lines,
     /** At the outline markers near the wall ("outline"). */
-    outline
+    outline,
+    /**
+     * At the grid lines, and at the outline's lowest marker between two
+     * lines where it lies below both lines' gaps ("lines and outline").
+     */
+    lines_and_outline
   };
 
 
@@ -104,11 +109,17 @@ namespace mpmcd
     double gap_patch;
     /** Wall contact points per cell along a wall ("grid lines"). */
     unsigned int wall_points_per_cell;
+    /**
+     * With 'Wall contacts = lines and outline': the fraction of the sagitta
+     * of the outline between two grid lines that may lie inside the wall
+     * ('Contact/Wall sag allowance').
+     */
+    double wall_sag_allowance;
     /** Initial spacing of the outline markers, in cell sizes. */
     double outline_spacing;
     /** Nodes or points: how the outline markers move. */
     OutlineMotion outline_motion;
-    /** Grid lines or outline: where wall contacts sit. */
+    /** Grid lines, outline or both: where wall contacts sit. */
     WallContacts wall_contacts;
     /** Coulomb coefficient between two bodies. */
     double body_friction;
