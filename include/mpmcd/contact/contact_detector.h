@@ -42,7 +42,8 @@ namespace mpmcd
   private:
     /**
      * Contacts between body @p b and wall @p w where the wall's line
-     * crosses the grid lines ('Contact/Wall contacts = grid lines').
+     * crosses the grid lines ('Contact/Wall contacts = grid lines'), or, with
+     * 'lines and outline', those of find_wall_line_and_outline_contacts().
      */
     void
     find_wall_contacts(const BodySystem<dim> &bodies,
@@ -78,11 +79,11 @@ namespace mpmcd
      * Contacts between body @p b and wall @p w ('Contact/Wall contacts =
      * lines and outline'): those of find_wall_contacts() at the grid lines,
      * and between two neighbouring lines one at the outline's marker
-     * closest to the wall if it is closer than both lines' gaps (and than
-     * the wall, where the outline crosses it), with the body's velocity
-     * interpolated at the marker. A body that touches the wall over several
-     * lines is held at the lines only; one that touches it between two
-     * lines (a rolling disk) at its closest marker, which moves with it.
+     * closest to the wall if it is closer than both lines' gaps by more than
+     * 'Contact/Wall sag allowance' times the outline's sagitta below the
+     * chord between the lines' crossings, with the body's velocity
+     * interpolated at the marker; none where the outline touches the wall
+     * at both lines. A diagnostic (doc/design.md, "One wall-contact rule").
      */
     void
     find_wall_line_and_outline_contacts(const BodySystem<dim> &bodies,
