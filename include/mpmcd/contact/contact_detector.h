@@ -43,7 +43,8 @@ namespace mpmcd
   private:
     /**
      * Contacts between body @p b and wall @p w where the wall's line
-     * crosses the grid lines ('Contact/Wall contacts = grid lines').
+     * crosses the grid lines ('Contact/Wall contacts = grid lines'), or, with
+     * 'lines and outline', those of find_wall_line_and_outline_contacts().
      */
     void
     find_wall_contacts(const BodySystem<dim> &bodies,
@@ -51,6 +52,17 @@ namespace mpmcd
                        const unsigned int     b,
                        const unsigned int     w,
                        ContactSet<dim>       &contacts);
+
+    /**
+     * The contacts of find_wall_contacts() with 'Contact/Wall contacts =
+     * grid lines'.
+     */
+    void
+    find_wall_line_contacts(const BodySystem<dim> &bodies,
+                            const Walls<dim>      &walls,
+                            const unsigned int     b,
+                            const unsigned int     w,
+                            ContactSet<dim>       &contacts);
 
     /**
      * Contacts between body @p b and wall @p w on the body's outline: one at
@@ -63,6 +75,23 @@ namespace mpmcd
                                const unsigned int     b,
                                const unsigned int     w,
                                ContactSet<dim>       &contacts);
+
+    /**
+     * Contacts between body @p b and wall @p w ('Contact/Wall contacts =
+     * lines and outline'): those of find_wall_contacts() at the grid lines,
+     * and between two neighbouring lines one at the outline's marker
+     * closest to the wall if it is closer than both lines' gaps by more than
+     * 'Contact/Wall sag allowance' times the outline's sagitta below the
+     * chord between the lines' crossings, with the body's velocity
+     * interpolated at the marker; none where the outline touches the wall
+     * at both lines. A diagnostic (doc/design.md, "One wall-contact rule").
+     */
+    void
+    find_wall_line_and_outline_contacts(const BodySystem<dim> &bodies,
+                                        const Walls<dim>      &walls,
+                                        const unsigned int     b,
+                                        const unsigned int     w,
+                                        ContactSet<dim>       &contacts);
 
     /**
      * Contacts between bodies: at every node where two or more bodies have
