@@ -8,9 +8,9 @@
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 
 namespace mpmcd
 {
@@ -368,10 +368,15 @@ namespace mpmcd
                                          ContactCompliance     &W) const
   {
     // The instantaneous compliance W = H M^-1 H^T of the lumped masses: the
-    // contacts couple where they share a node of a body.
-    std::map<std::pair<unsigned int, unsigned int>,
-             std::vector<std::pair<unsigned int, double>>>
-      at_node;
+    // contacts couple where they share a node of a body. The sides of the
+    // contacts by node (stable: in the order of the contacts at each), and
+    // the terms of W in that order.
+    struct Side
+    {
+      unsigned int body, node, contact;
+      double       weight;
+    };
+    std::vector<Side> sides;
     contacts.for_each_side(
       [&](const unsigned int                                  c,
           const unsigned int                                  b,
@@ -379,26 +384,43 @@ namespace mpmcd
           const std::vector<std::pair<unsigned int, double>> &nodes) {
         if (!is_rigid(b))
           for (const auto &[k, w] : nodes)
-            at_node[{b, k}].emplace_back(c, sign * w);
+            sides.push_back({b, k, c, sign * w});
       });
-    for (const auto &[node, list] : at_node)
+    std::stable_sort(sides.begin(),
+                     sides.end(),
+                     [](const Side &a, const Side &b) {
+                       return a.body < b.body ||
+                              (a.body == b.body && a.node < b.node);
+                     });
+    std::vector<ContactCompliance::Term> terms;
+    for (auto first = sides.begin(); first != sides.end();)
       {
-        const double m = bodies[node.first].field.mass[node.second * dim];
-        if (m <= 0)
-          continue;
-        for (const auto &[c, w] : list)
-          for (const auto &[c2, w2] : list)
-            for (unsigned int r = 0; r < 2; ++r)
-              for (unsigned int r2 = 0; r2 < 2; ++r2)
-                {
-                  if ((r == 1 && contacts[c].friction == 0) ||
-                      (r2 == 1 && contacts[c2].friction == 0))
-                    continue;
-                  W(2 * c + r, 2 * c2 + r2) +=
-                    w * w2 *
-                    (contacts[c].direction(r) * contacts[c2].direction(r2)) / m;
-                }
+        auto last = first;
+        while (last != sides.end() && last->body == first->body &&
+               last->node == first->node)
+          ++last;
+        const double m = bodies[first->body].field.mass[first->node * dim];
+        if (m > 0)
+          for (auto s = first; s != last; ++s)
+            for (auto s2 = first; s2 != last; ++s2)
+              for (unsigned int r = 0; r < 2; ++r)
+                for (unsigned int r2 = 0; r2 < 2; ++r2)
+                  {
+                    const unsigned int c = s->contact, c2 = s2->contact;
+                    if ((r == 1 && contacts[c].friction == 0) ||
+                        (r2 == 1 && contacts[c2].friction == 0))
+                      continue;
+                    terms.push_back({c2,
+                                     c,
+                                     2 * r + r2,
+                                     s->weight * s2->weight *
+                                       (contacts[c].direction(r) *
+                                        contacts[c2].direction(r2)) /
+                                       m});
+                  }
+        first = last;
       }
+    W.add_terms(terms);
     add_rigid_impact_compliance(contacts, W);
   }
 

@@ -115,16 +115,10 @@ namespace mpmcd
       Utilities::MPI::sum(ArrayView<const double>(values.data(), values.size()),
                           mpi_communicator,
                           ArrayView<double>(values.data(), values.size()));
-    std::size_t offset = 0;
-    for (unsigned int b = 0; b < rows.size(); ++b)
-      {
-        if (!columns[b].empty())
-          contacts.problem().compliance.add(rows[b],
-                                            columns[b],
-                                            values.data() + offset,
-                                            Newmark::velocity_factor(dt));
-        offset += rows[b].size() * columns[b].size();
-      }
+    contacts.problem().compliance.add(rows,
+                                      columns,
+                                      values.data(),
+                                      Newmark::velocity_factor(dt));
   }
 
 

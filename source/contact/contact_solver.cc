@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/contact/contact_solver.h>
 
 #include <algorithm>
@@ -134,66 +135,127 @@ namespace mpmcd
 
 
   void
-  ContactCompliance::add(
-    const std::vector<std::pair<unsigned int, unsigned int>> &directions,
-    const double                                             *values,
-    const double                                              factor)
+  ContactCompliance::add_to_column(
+    Column                          &column,
+    const std::vector<unsigned int> &row_contacts,
+    const std::vector<Direction>    &row_directions,
+    const unsigned int               r,
+    const double                    *values,
+    const unsigned int               n,
+    const bool                       have_rows,
+    const double                     factor)
   {
-    add(directions, directions, values, factor);
+    // Make room for every row contact of the block, in order.
+    if (!have_rows)
+      {
+        Column merged;
+        merged.reserve(column.size() + row_contacts.size());
+        auto it = column.begin();
+        for (const unsigned int c2 : row_contacts)
+          {
+            for (; it != column.end() && it->first < c2; ++it)
+              merged.push_back(*it);
+            if (it != column.end() && it->first == c2)
+              merged.push_back(*it++);
+            else
+              merged.emplace_back(c2, std::array<double, 4>{{0, 0, 0, 0}});
+          }
+        merged.insert(merged.end(), it, column.end());
+        column.swap(merged);
+      }
+    auto it = column.begin();
+    for (unsigned int i = 0; i < row_directions.size(); ++i)
+      {
+        const auto [c2, r2] = row_directions[i];
+        while (it->first < c2)
+          ++it;
+        it->second[2 * r2 + r] += factor * values[i * n];
+      }
   }
 
 
 
   void
-  ContactCompliance::add(
-    const std::vector<std::pair<unsigned int, unsigned int>> &row_directions,
-    const std::vector<std::pair<unsigned int, unsigned int>> &column_directions,
-    const double                                             *values,
-    const double                                              factor)
+  ContactCompliance::add(const std::vector<std::vector<Direction>> &rows,
+                         const std::vector<std::vector<Direction>> &columns_of,
+                         const double                              *values,
+                         const double                               factor)
   {
-    Assert(std::is_sorted(row_directions.begin(), row_directions.end()),
-           ExcInternalError());
-    Assert(std::is_sorted(column_directions.begin(), column_directions.end()),
-           ExcInternalError());
-    const unsigned int        m = row_directions.size();
-    const unsigned int        n = column_directions.size();
-    std::vector<unsigned int> rows;
-    for (const auto &[c, r] : row_directions)
-      if (rows.empty() || rows.back() != c)
-        rows.push_back(c);
-
-    Column merged;
-    for (unsigned int j = 0; j < n; ++j)
+    Assert(rows.size() == columns_of.size(), ExcInternalError());
+    const unsigned int nb = rows.size();
+    // Per body its row contacts and the start of its block; per column
+    // contact the bodies' columns that go into it, in the order of the
+    // bodies.
+    std::vector<std::vector<unsigned int>> row_contacts(nb);
+    std::vector<std::size_t>               offset(nb + 1, 0);
+    std::vector<std::vector<std::pair<unsigned int, unsigned int>>> into(
+      columns.size());
+    for (unsigned int b = 0; b < nb; ++b)
       {
-        const auto [c, r] = column_directions[j];
-        AssertIndexRange(c, columns.size());
-        Column &column = columns[c];
-        // Make room for every row contact of the block, in order.
-        if (j == 0 || column_directions[j - 1].first != c)
+        Assert(std::is_sorted(rows[b].begin(), rows[b].end()),
+               ExcInternalError());
+        Assert(std::is_sorted(columns_of[b].begin(), columns_of[b].end()),
+               ExcInternalError());
+        offset[b + 1] = offset[b] + rows[b].size() * columns_of[b].size();
+        if (columns_of[b].empty())
+          continue;
+        for (const auto &[c, r] : rows[b])
+          if (row_contacts[b].empty() || row_contacts[b].back() != c)
+            row_contacts[b].push_back(c);
+        for (unsigned int j = 0; j < columns_of[b].size(); ++j)
           {
-            merged.clear();
-            merged.reserve(column.size() + rows.size());
-            auto it = column.begin();
-            for (const unsigned int c2 : rows)
-              {
-                for (; it != column.end() && it->first < c2; ++it)
-                  merged.push_back(*it);
-                if (it != column.end() && it->first == c2)
-                  merged.push_back(*it++);
-                else
-                  merged.emplace_back(c2, std::array<double, 4>{{0, 0, 0, 0}});
-              }
-            merged.insert(merged.end(), it, column.end());
-            column.swap(merged);
+            AssertIndexRange(columns_of[b][j].first, columns.size());
+            into[columns_of[b][j].first].emplace_back(b, j);
           }
-        auto it = column.begin();
-        for (unsigned int i = 0; i < m; ++i)
+      }
+    for_each_index(columns.size(), [&](const unsigned int c) {
+      for (unsigned int k = 0; k < into[c].size(); ++k)
+        {
+          const auto [b, j] = into[c][k];
+          add_to_column(columns[c],
+                        row_contacts[b],
+                        rows[b],
+                        columns_of[b][j].second,
+                        values + offset[b] + j,
+                        columns_of[b].size(),
+                        k > 0 && into[c][k - 1].first == b,
+                        factor);
+        }
+    });
+  }
+
+
+
+  void
+  ContactCompliance::add_terms(std::vector<Term> &terms)
+  {
+    std::stable_sort(terms.begin(),
+                     terms.end(),
+                     [](const Term &a, const Term &b) {
+                       return a.column < b.column ||
+                              (a.column == b.column && a.row < b.row);
+                     });
+    Column merged;
+    for (auto t = terms.begin(); t != terms.end();)
+      {
+        AssertIndexRange(t->column, columns.size());
+        Column &column = columns[t->column];
+        merged.clear();
+        merged.reserve(column.size());
+        auto               it = column.begin();
+        const unsigned int c  = t->column;
+        for (; t != terms.end() && t->column == c; ++t)
           {
-            const auto [c2, r2] = row_directions[i];
-            while (it->first < c2)
-              ++it;
-            it->second[2 * r2 + r] += factor * values[i * n + j];
+            for (; it != column.end() && it->first < t->row; ++it)
+              merged.push_back(*it);
+            if (it != column.end() && it->first == t->row)
+              merged.push_back(*it++);
+            else if (merged.empty() || merged.back().first != t->row)
+              merged.emplace_back(t->row, std::array<double, 4>{{0, 0, 0, 0}});
+            merged.back().second[t->entry] += t->value;
           }
+        merged.insert(merged.end(), it, column.end());
+        column.swap(merged);
       }
   }
 
@@ -262,6 +324,10 @@ namespace mpmcd
     // Velocities of the current forces, updated incrementally.
     Vector<double> v(problem.free_velocity);
     G.vmult_add(v, forces);
+    // The diagonal blocks, found once for all sweeps.
+    std::vector<const std::array<double, 4> *> diagonal(n);
+    for (unsigned int c = 0; c < n; ++c)
+      diagonal[c] = G.block(c, c);
 
     for (result.sweeps = 1; result.sweeps <= max_sweeps; ++result.sweeps)
       {
@@ -271,7 +337,7 @@ namespace mpmcd
             const unsigned int           in = 2 * c, it = 2 * c + 1;
             const double                 old_n = forces[in], old_t = forces[it];
             const auto                  &column = G.column(c);
-            const std::array<double, 4> *self   = G.block(c, c);
+            const std::array<double, 4> *self   = diagonal[c];
             // A contact on no mass has no compliance and takes no force.
             if (self == nullptr || (*self)[0] <= 0)
               continue;

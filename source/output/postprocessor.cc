@@ -1,4 +1,5 @@
 #include <mpmcd/base/exact_sum.h>
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/body/body_system.h>
 #include <mpmcd/body/point_properties.h>
 #include <mpmcd/contact/contact_set.h>
@@ -529,11 +530,28 @@ namespace mpmcd
                            std::max(contact.body_a, contact.body_b));
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-    // The outlines are the same on every rank: no communication.
+    // The outlines are the same on every rank. Each rank measures every
+    // n-th pair, on threads; one sum over the ranks (each entry nonzero on
+    // one rank only, so exact) gives every rank every area, added in the
+    // order of the pairs: the same bits on any number of ranks and threads.
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    const unsigned int rank =
+      Utilities::MPI::this_mpi_process(mpi_communicator);
+    std::vector<double> areas(pairs.size(), 0.);
+    for_each_index(pairs.size(), [&](const unsigned int i) {
+      if (i % n_ranks == rank)
+        areas[i] =
+          overlap_measure<dim>(bodies.body(pairs[i].first).outline.markers(),
+                               bodies.body(pairs[i].second).outline.markers());
+    });
+    if (n_ranks > 1 && !areas.empty())
+      Utilities::MPI::sum(ArrayView<const double>(areas.data(), areas.size()),
+                          mpi_communicator,
+                          ArrayView<double>(areas.data(), areas.size()));
     double area = 0;
-    for (const auto &[a, b] : pairs)
-      area += overlap_measure<dim>(bodies.body(a).outline.markers(),
-                                   bodies.body(b).outline.markers());
+    for (const double a : areas)
+      area += a;
     return area;
   }
 

@@ -58,29 +58,50 @@ namespace mpmcd
     operator()(const unsigned int i, const unsigned int j);
 
     /**
-     * Add @p factor times the dense block of one body: entry (i, j) of the
-     * m x m row-major @p values belongs to row 2 c_i + r_i and column
-     * 2 c_j + r_j, with (c, r) = @p directions[i] sorted by (c, r).
+     * A direction (c, r) of a contact: c the contact, r = 0 its normal, 1
+     * its tangent.
      */
-    void
-    add(const std::vector<std::pair<unsigned int, unsigned int>> &directions,
-        const double                                             *values,
-        const double                                              factor);
+    using Direction = std::pair<unsigned int, unsigned int>;
 
     /**
-     * Add @p factor times a dense rectangular block: entry (i, j) of the
-     * m x n row-major @p values belongs to row 2 c_i + r_i, (c_i, r_i) =
-     * @p row_directions[i], and column 2 c_j + r_j, (c_j, r_j) =
-     * @p column_directions[j]; both sorted by (c, r). Only the columns named
-     * get blocks.
+     * Add @p factor times the dense blocks of the bodies, one after another
+     * in @p values: for body b, entry (i, j) of its rows[b].size() x
+     * columns[b].size() row-major block belongs to row 2 c_i + r_i, (c_i,
+     * r_i) = @p rows[b][i], and column 2 c_j + r_j, (c_j, r_j) =
+     * @p columns[b][j]; both sorted by (c, r). Only the columns named get
+     * blocks. The columns are filled on threads, each from the bodies in
+     * their order: the same sums as one body after another.
      */
     void
-    add(
-      const std::vector<std::pair<unsigned int, unsigned int>> &row_directions,
-      const std::vector<std::pair<unsigned int, unsigned int>>
-                   &column_directions,
-      const double *values,
-      const double  factor);
+    add(const std::vector<std::vector<Direction>> &rows,
+        const std::vector<std::vector<Direction>> &columns,
+        const double                              *values,
+        const double                               factor);
+
+    /**
+     * One term of an entry of G, for add_terms(): G(2 row + r, 2 column +
+     * s) += value, with entry = 2 r + s.
+     */
+    struct Term
+    {
+      /** The contact of the column. */
+      unsigned int column;
+      /** The contact of the row. */
+      unsigned int row;
+      /** 2 r + s, the entry within the block. */
+      unsigned int entry;
+      /** The value added. */
+      double value;
+    };
+
+    /**
+     * Add every term of @p terms (which it sorts): the same sums as
+     * operator()(i, j) += value term after term, the terms of one entry in
+     * the order of the list, at the cost of one sort instead of a search
+     * and an insertion per term.
+     */
+    void
+    add_terms(std::vector<Term> &terms);
 
     /**
      * The block G(2 c2 + ., 2 c + .) of column @p c, or nullptr where none
@@ -116,6 +137,23 @@ namespace mpmcd
   private:
     unsigned int        n_rows = 0;
     std::vector<Column> columns;
+
+    /**
+     * Add column @p j of one body's block (@p rows x @p n row-major
+     * @p values, the directions @p row_directions, whose contacts in order
+     * are @p row_contacts) to @p column, which is the column of contact
+     * @p columns[j].first: first a zero block for each row contact it does
+     * not have yet, unless @p have_rows, then the values.
+     */
+    static void
+    add_to_column(Column                          &column,
+                  const std::vector<unsigned int> &row_contacts,
+                  const std::vector<Direction>    &row_directions,
+                  const unsigned int               r,
+                  const double                    *values,
+                  const unsigned int               n,
+                  const bool                       have_rows,
+                  const double                     factor);
   };
 
 

@@ -232,7 +232,8 @@ namespace mpmcd
 
     /**
      * The area covered by two bodies' outlines at once, summed over the
-     * pairs of bodies with contact candidates.
+     * pairs of bodies with contact candidates: the pairs split over the
+     * ranks and measured on threads, summed in their order.
      */
     double
     total_overlap_area(const BodySystem<dim> &bodies,
