@@ -325,12 +325,13 @@ namespace mpmcd
         lowest = std::min(lowest, dof);
     // Only the entries of x_j at the rows' dofs are needed: the back
     // substitution of a band factor stops at the lowest of them. The band's
-    // back substitutions run four columns at a time.
+    // substitutions run four columns at a time.
     const BandCholesky           *band  = bodies[b].field.band.get();
     const unsigned int            nd    = bodies[b].field.dofs.n_dofs();
     const unsigned int            block = (band != nullptr ? 4 : 1);
     std::vector<Vector<double>>   x(block, Vector<double>(nd));
     std::vector<Vector<double> *> x_pointers;
+    std::vector<unsigned int>     first;
     Vector<double>                f(nd);
     for (unsigned int j0 = 0; j0 < m_new; j0 += block)
       {
@@ -338,17 +339,19 @@ namespace mpmcd
         x_pointers.clear();
         for (unsigned int k = 0; k < n_j; ++k)
           {
-            f = 0;
+            Vector<double> &load = (band != nullptr ? x[k] : f);
+            load                 = 0;
             for (const auto &[dof, value] : columns[j0 + k])
-              f[dof] += value;
-            if (band != nullptr)
-              band->forward_solve(x[k], f);
-            else
+              load[dof] += value;
+            if (band == nullptr)
               solve_linear(b, f, x[k]);
             x_pointers.push_back(&x[k]);
           }
         if (band != nullptr)
-          band->backward_solve(x_pointers, lowest);
+          {
+            band->forward_solve(x_pointers, first);
+            band->backward_solve(x_pointers, lowest);
+          }
         for (unsigned int k = 0; k < n_j; ++k)
           for (unsigned int i = 0; i < m; ++i)
             {

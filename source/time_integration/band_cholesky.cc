@@ -284,6 +284,70 @@ namespace mpmcd
 
 
 
+  void
+  BandCholesky::forward_solve(const std::vector<Vector<double> *> &y,
+                              std::vector<unsigned int>           &first) const
+  {
+    const std::size_t  ldab = kd + 1;
+    const unsigned int n_y  = y.size();
+    first.assign(n_y, 0);
+    for (unsigned int k = 0; k < n_y; ++k)
+      {
+        AssertDimension(y[k]->size(), n_rows);
+        while (first[k] < n_rows && (*y[k])[first[k]] == 0)
+          ++first[k];
+      }
+    unsigned int k_start = 0;
+    for (; k_start + 4 <= n_y; k_start += 4)
+      {
+        double *const y0    = y[k_start]->begin();
+        double *const y1    = y[k_start + 1]->begin();
+        double *const y2    = y[k_start + 2]->begin();
+        double *const y3    = y[k_start + 3]->begin();
+        double *const yk[4] = {y0, y1, y2, y3};
+        // Before its first nonzero a vector's entries stay zero: dividing
+        // them by the pivot and skipping them is what a solve alone does.
+        const unsigned int start =
+          *std::min_element(first.begin() + k_start,
+                            first.begin() + k_start + 4);
+        for (unsigned int j = start; j < n_rows; ++j)
+          {
+            const double *const column = band.data() + j * ldab;
+            const double        a0 = y0[j] / column[0], a1 = y1[j] / column[0],
+                         a2 = y2[j] / column[0], a3 = y3[j] / column[0];
+            y0[j]                   = a0;
+            y1[j]                   = a1;
+            y2[j]                   = a2;
+            y3[j]                   = a3;
+            const unsigned int last = std::min(n_rows - 1, j + kd);
+            if (a0 != 0 && a1 != 0 && a2 != 0 && a3 != 0)
+              for (unsigned int i = j + 1; i <= last; ++i)
+                {
+                  const double c = column[i - j];
+                  y0[i] -= c * a0;
+                  y1[i] -= c * a1;
+                  y2[i] -= c * a2;
+                  y3[i] -= c * a3;
+                }
+            else
+              {
+                const double a[4] = {a0, a1, a2, a3};
+                for (unsigned int k = 0; k < 4; ++k)
+                  if (a[k] != 0)
+                    for (unsigned int i = j + 1; i <= last; ++i)
+                      yk[k][i] -= column[i - j] * a[k];
+              }
+          }
+      }
+    for (; k_start < n_y; ++k_start)
+      {
+        const Vector<double> f(*y[k_start]);
+        forward_solve(*y[k_start], f);
+      }
+  }
+
+
+
   unsigned int
   BandCholesky::n() const
   {

@@ -6,7 +6,8 @@
 //    forward half gives f_1 . K^{-1} f_2 = y_1 . y_2 to 1e-12, y starting
 //    at f's first nonzero;
 //  * the back substitution of several vectors at once (six: a block of four
-//    and two alone, stopping at row 30) gives the bits of each alone;
+//    and two alone, stopping at row 30) gives the bits of each alone, and
+//    so does the forward substitution of six sparse loads at once;
 //  * a diagonal matrix is solved to round-off (x = f / d to 4e-16);
 //  * a matrix that is not symmetric, or not positive definite, is refused,
 //    so that the caller falls back to the sparse LU;
@@ -102,6 +103,34 @@ namespace
         same_bits = same_bits && together[k][i] == alone[k][i];
     mpmcd_tests::check("six back substitutions at once = each alone (bits)",
                        same_bits);
+
+    // Six sparse loads with their first nonzeros at different rows, one a
+    // zero load: forward halves at once and alone.
+    std::vector<Vector<double>> loads(6, Vector<double>(K.m()));
+    const unsigned int          starts[6] = {50, 7, 100, 7, 0, 118};
+    for (unsigned int k = 0; k < 6; ++k)
+      if (k != 4)
+        for (unsigned int i = starts[k]; i < starts[k] + 5; ++i)
+          loads[k][i] = u(rng);
+    std::vector<unsigned int> first;
+    pointers.clear();
+    for (unsigned int k = 0; k < 6; ++k)
+      {
+        together[k] = loads[k];
+        pointers.push_back(&together[k]);
+      }
+    L.forward_solve(pointers, first);
+    same_bits = true;
+    for (unsigned int k = 0; k < 6; ++k)
+      {
+        const unsigned int first_alone = L.forward_solve(alone[k], loads[k]);
+        same_bits                      = same_bits && first[k] == first_alone;
+        for (unsigned int i = 0; i < K.m(); ++i)
+          same_bits = same_bits && together[k][i] == alone[k][i];
+      }
+    mpmcd_tests::check(
+      "six forward substitutions at once = each alone (bits, first nonzeros)",
+      same_bits);
   }
 
 

@@ -61,6 +61,16 @@ namespace mpmcd
     forward_solve(Vector<double> &y, const Vector<double> &f) const;
 
     /**
+     * forward_solve() in place for each vector *y[k] (which holds f on
+     * entry and L^{-1} f on exit), four vectors at a time, the same
+     * operations in the same order for each as alone: the same bits. The
+     * index of each one's first nonzero entry goes to @p first[k].
+     */
+    void
+    forward_solve(const std::vector<Vector<double> *> &y,
+                  std::vector<unsigned int>           &first) const;
+
+    /**
      * x = L^{-T} y in place, the backward half of a solve: after
      * forward_solve(x, f), backward_solve(x) leaves x = K^{-1} f. With
      * @p first > 0 the substitution stops there: only the entries from
