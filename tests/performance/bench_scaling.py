@@ -15,6 +15,9 @@ and on 1 and 2 threads of one rank.
      2) against 1 thread, and against 2 ranks of 1 thread (the issue's
      targets: 2 threads >= 1.7 times faster than 1, 2 ranks >= 1.6 times);
      every other run has one thread per rank;
+ (f) prm/compaction-5000.prm against prm/compaction-1000.prm on 1 rank of
+     1 and of 2 threads (the issue's target: the 5000-disk step at most
+     5.5 times the 1000-disk step);
  (d) the full 1000-disk compaction to phi = 0.9 on 2 ranks: not rerun by
      `scripts/bench scaling` (some 10-40 minutes); its row of
      tests/performance/results/scaling.csv is kept, and
@@ -44,6 +47,7 @@ from benchlib import fmt, pct, seconds
 NAME = "scaling"
 PACKING = os.path.join(bl.TOP, "prm", "packings", "compaction-1000-tiled.txt")
 SCENE_1000 = "prm/compaction-1000.prm"
+SCENE_5000 = "prm/compaction-5000.prm"
 H_1000 = None          # read from the scene file
 DT = 1e-6              # fixed step of the short runs
 STEPS = 10             # steps of the 30- and 200-disk runs
@@ -388,6 +392,9 @@ def section(ctx, records):
     # (e)
     lines += threads_section(short, threaded)
 
+    # (f)
+    lines += larger_section(short, threaded)
+
     # (d)
     lines += ["### (d) The 1000-disk compaction to phi = 0.9", ""]
     for f in full:
@@ -423,6 +430,40 @@ def section(ctx, records):
         lines.append("- %s on %d rank(s) (repetition %d) failed: \"%s\"." % (
             r["case"], r["ranks"], r["repeat"] + 1, r["message"][:400]))
     return "\n".join(lines)
+
+
+def larger_section(short, threaded):
+    """(f): the 5000-disk step against the 1000-disk step, the same
+    resolution and settings, on 1 rank of 1 and of 2 threads."""
+    lines = ["### (f) 5000 disks against 1000", "",
+             "prm/compaction-5000.prm (the packing of prm/packing-5000.prm, "
+             "a box five times as wide as the 1000-disk one and as tall) "
+             "against prm/compaction-1000.prm, the same resolution and "
+             "settings, the short runs above. Target of the issue: the "
+             "5000-disk step at most 5.5 times the 1000-disk step.", ""]
+    rows = []
+    for threads in (1, 2):
+        pool = short if threads == 1 else threaded
+        a = fastest(pool, "compaction-1000", 1, threads)
+        b = fastest(pool, "compaction-5000", 1, threads)
+        if not (a and b):
+            continue
+        ratio = b["per_step_s"] / a["per_step_s"]
+        rows.append(["%d" % threads, fmt(a["dofs_mean"], 5),
+                     fmt(b["dofs_mean"], 5), fmt(a["per_step_s"]),
+                     fmt(b["per_step_s"]), fmt(ratio),
+                     fmt(b["dofs_mean"] / a["dofs_mean"]),
+                     "5.5: %s" % ("met" if ratio <= 5.5 else "NOT met"),
+                     "%s / %s" % (fmt(a["load"], 2), fmt(b["load"], 2))])
+    if not rows:
+        return lines + ["Not run yet (`/usr/bin/python3 tests/performance/"
+                        "bench_scaling.py --cases compaction-1000,"
+                        "compaction-5000 --short-ranks 1`).", ""]
+    lines += [bl.markdown_table(
+        ["threads", "dofs, 1000 disks", "dofs, 5000 disks",
+         "s/step, 1000", "s/step, 5000", "5000 / 1000", "dofs 5000 / 1000",
+         "target", "load at start, 1000 / 5000"], rows), ""]
+    return lines
 
 
 def threads_section(short, threaded):
@@ -491,6 +532,8 @@ def main(ctx, only=None, repeat=None, ranks=None):
             ("compaction-1000", SCENE_1000, 1000, 1, (), 1),
             ("compaction-1000", SCENE_1000, 1000, 1, (), 2),
             ("compaction-1000", SCENE_1000, 1000, 2, (), 1),
+            ("compaction-5000", SCENE_5000, 5000, 1, (), 1),
+            ("compaction-5000", SCENE_5000, 5000, 1, (), 2),
             ("slab-%d" % SLAB, SCENE_1000, SLAB, 1, slab, 1),
             ("slab-%d" % SLAB, SCENE_1000, SLAB, 2, slab, 1)]
     if only:
@@ -545,7 +588,8 @@ if __name__ == "__main__":
     p.add_argument("--full", action="store_true")
     p.add_argument("--cases", default="",
                    help="comma-separated cases (compaction-30, "
-                        "compaction-200, compaction-1000, slab-%d)" % SLAB)
+                        "compaction-200, compaction-1000, compaction-5000, "
+                        "slab-%d)" % SLAB)
     p.add_argument("--quick", action="store_true")
     p.add_argument("--ranks", type=int, default=2,
                    help="ranks of the --full run (default 2)")

@@ -9,7 +9,10 @@
 //    the active sets), the frictional one satisfies Signorini and Coulomb
 //    at every contact, a warm start from the solution or from the solution
 //    of a nearby problem gives the same answer in fewer sweeps, and a solve
-//    stopped early says it has not converged.
+//    stopped early says it has not converged;
+//  * the storage of G: terms added by one sort (add_terms()), and the
+//    blocks of several bodies added at once, column by column, give the
+//    bits of adding them entry by entry.
 
 #include <mpmcd/contact/contact_solver.h>
 
@@ -457,6 +460,91 @@ namespace
                        "change > tolerance",
                        !r1.converged && r1.sweeps == 1 && r1.change > 1e-13);
   }
+
+
+
+  // Whether two compliances store the same blocks with the same bits.
+  bool
+  same_bits(const mpmcd::ContactCompliance &a,
+            const mpmcd::ContactCompliance &b)
+  {
+    if (a.n() != b.n() || a.n_blocks() != b.n_blocks())
+      return false;
+    for (unsigned int c = 0; c < a.n() / 2; ++c)
+      {
+        const auto &x = a.column(c), &y = b.column(c);
+        if (x.size() != y.size())
+          return false;
+        for (unsigned int k = 0; k < x.size(); ++k)
+          if (x[k].first != y[k].first || x[k].second != y[k].second)
+            return false;
+      }
+    return true;
+  }
+
+
+
+  void
+  test_storage(std::mt19937 &rng)
+  {
+    deallog << "storage" << std::endl;
+    const unsigned int                          n = 12;
+    std::uniform_int_distribution<unsigned int> contact(0, n - 1), slot(0, 3);
+    std::uniform_real_distribution<double>      u(-1, 1);
+
+    // 300 terms, many on the same entries, in random order: add_terms()
+    // against operator() += term by term.
+    std::vector<mpmcd::ContactCompliance::Term> terms;
+    for (unsigned int k = 0; k < 300; ++k)
+      terms.push_back({contact(rng), contact(rng), slot(rng), u(rng)});
+    mpmcd::ContactCompliance one_by_one, sorted;
+    one_by_one.reinit(2 * n, 2 * n);
+    sorted.reinit(2 * n, 2 * n);
+    for (const auto &t : terms)
+      one_by_one(2 * t.row + t.entry / 2, 2 * t.column + t.entry % 2) +=
+        t.value;
+    sorted.add_terms(terms);
+    mpmcd_tests::check("add_terms() = operator() += term by term (bits)",
+                       same_bits(one_by_one, sorted));
+
+    // Blocks of five bodies with shared contacts, added at once (column by
+    // column on threads) against one body after another, entry by entry.
+    using Direction = mpmcd::ContactCompliance::Direction;
+    std::vector<std::vector<Direction>> rows(5), columns(5);
+    std::vector<double>                 values;
+    for (unsigned int b = 0; b < 5; ++b)
+      {
+        for (unsigned int c = 0; c < n; ++c)
+          if (slot(rng) < 2)
+            for (unsigned int r = 0; r < 1 + c % 2; ++r)
+              {
+                rows[b].emplace_back(c, r);
+                if (slot(rng) < 2)
+                  columns[b].emplace_back(c, r);
+              }
+        for (std::size_t k = 0; k < rows[b].size() * columns[b].size(); ++k)
+          values.push_back(u(rng));
+      }
+    mpmcd::ContactCompliance at_once, body_by_body;
+    at_once.reinit(2 * n, 2 * n);
+    body_by_body.reinit(2 * n, 2 * n);
+    for (auto *G : {&at_once, &body_by_body})
+      G->add_terms(terms);
+    at_once.add(rows, columns, values.data(), 0.5);
+    std::size_t offset = 0;
+    for (unsigned int b = 0; b < 5; ++b)
+      {
+        const unsigned int m = rows[b].size(), m_new = columns[b].size();
+        for (unsigned int j = 0; j < m_new; ++j)
+          for (unsigned int i = 0; i < m; ++i)
+            body_by_body(2 * rows[b][i].first + rows[b][i].second,
+                         2 * columns[b][j].first + columns[b][j].second) +=
+              0.5 * values[offset + i * m_new + j];
+        offset += m * m_new;
+      }
+    mpmcd_tests::check("bodies' blocks at once = body by body (bits)",
+                       same_bits(at_once, body_by_body));
+  }
 } // namespace
 
 
@@ -472,4 +560,5 @@ main(int argc, char **argv)
   test_frictionless(rng);
   test_frictional(rng);
   test_limits(rng);
+  test_storage(rng);
 }
