@@ -139,11 +139,12 @@ namespace mpmcd
     std::vector<Column> columns;
 
     /**
-     * Add column @p j of one body's block (@p rows x @p n row-major
-     * @p values, the directions @p row_directions, whose contacts in order
-     * are @p row_contacts) to @p column, which is the column of contact
-     * @p columns[j].first: first a zero block for each row contact it does
-     * not have yet, unless @p have_rows, then the values.
+     * Add one column of a body's block, direction @p r of the contact whose
+     * column is @p column: its entry for row i is values[i n] (@p values
+     * points at the column's first entry of the row-major block with @p n
+     * columns), row i being @p row_directions[i], whose contacts in order
+     * are @p row_contacts. First a zero block for each row contact the
+     * column does not have yet, unless @p have_rows, then the values.
      */
     static void
     add_to_column(Column                          &column,
