@@ -4,6 +4,8 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
+
 namespace mpmcd
 {
   template <int dim>
@@ -200,6 +202,60 @@ namespace mpmcd
   BodySystem<dim>::n_tangent_factorisations() const
   {
     return n_factorisations;
+  }
+
+
+
+  template <int dim>
+  double
+  BodySystem<dim>::owner_imbalance() const
+  {
+    return last_owner_imbalance;
+  }
+
+
+
+  template <int dim>
+  double
+  BodySystem<dim>::mean_owner_imbalance() const
+  {
+    return n_owner_choices > 0 ? sum_owner_imbalance / n_owner_choices : 1.;
+  }
+
+
+
+  template <int dim>
+  double
+  BodySystem<dim>::max_owner_imbalance() const
+  {
+    return largest_owner_imbalance;
+  }
+
+
+
+  template <int dim>
+  void
+  BodySystem<dim>::record_owner_balance()
+  {
+    // The owners and the bodies' dofs are known on every rank: no message.
+    const unsigned int n_ranks =
+      Utilities::MPI::n_mpi_processes(mpi_communicator);
+    std::vector<double> owned(n_ranks, 0.);
+    double              total = 0;
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      if (!is_rigid(b))
+        {
+          owned[bodies[b].owner] += bodies[b].field.dofs.n_dofs();
+          total += bodies[b].field.dofs.n_dofs();
+        }
+    last_owner_imbalance =
+      total > 0 ?
+        *std::max_element(owned.begin(), owned.end()) * n_ranks / total :
+        1.;
+    sum_owner_imbalance += last_owner_imbalance;
+    largest_owner_imbalance =
+      std::max(largest_owner_imbalance, last_owner_imbalance);
+    ++n_owner_choices;
   }
 
 

@@ -177,6 +177,7 @@ namespace mpmcd
               (n_holding == 1 && counts[bodies[b].owner][b] == 0);
           }
       }
+    record_owner_balance();
   }
 
 

@@ -238,6 +238,18 @@ namespace mpmcd
               << " in " << clock.step() << " steps" << std::endl;
         pcout << "Threads per rank: " << MultithreadInfo::n_threads()
               << std::endl;
+        const unsigned int n_ranks =
+          Utilities::MPI::n_mpi_processes(mpi_communicator);
+        const double grid_imbalance = load_imbalance();
+        if (n_ranks > 1)
+          pcout << "Balance over " << n_ranks
+                << " ranks (the largest rank's share over the mean): "
+                << "the grid's cells + 'Load balance/Point weight' x points "
+                << format_number(grid_imbalance)
+                << " at the end; the owned bodies' dofs "
+                << format_number(bodies.mean_owner_imbalance())
+                << " on average, at most "
+                << format_number(bodies.max_owner_imbalance()) << std::endl;
         timer->print_summary();
       }
   }

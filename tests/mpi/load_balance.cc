@@ -15,6 +15,9 @@
 // contact differs by a relative 4.4e-12 (logged below when above 1e-12).
 // With 'Solver/Reproducible sums' (exact sums) the two runs are the same
 // bits, and they agree with the floating-point runs to a relative 1e-10.
+// The balance of the bodies' own work (the dofs of the bodies each rank
+// owns): partitioned by cells, each rank owns a disk at the start and one
+// rank owns both at the end (imbalance 2).
 
 #include <mpmcd/body/point_properties.h>
 
@@ -30,6 +33,9 @@ namespace
     unsigned int      n_repartitions;
     double            mass_change;
     bool              all_points;
+    double            owner_imbalance;
+    double            mean_owner_imbalance;
+    double            max_owner_imbalance;
   };
 
   Run
@@ -77,6 +83,9 @@ namespace
     result.mass_change     = std::abs(mass() - m0) / m0;
     result.all_points =
       simulator.get_particle_handler().n_global_particles() == n0;
+    result.owner_imbalance      = simulator.get_bodies().owner_imbalance();
+    result.mean_owner_imbalance = simulator.get_bodies().mean_owner_imbalance();
+    result.max_owner_imbalance  = simulator.get_bodies().max_owner_imbalance();
     return result;
   }
 } // namespace
@@ -96,6 +105,17 @@ main(int argc, char *argv[])
   mpmcd_tests::check("Partition by cells: imbalanced (above 1.5) once both "
                      "disks are in one rank's half",
                      by_cells.final_imbalance > 1.5);
+  deallog << "Owned bodies' dofs, partition by cells: imbalance "
+          << by_cells.owner_imbalance << " at the end, "
+          << by_cells.mean_owner_imbalance << " on average" << std::endl;
+  mpmcd_tests::check("Owned bodies' dofs, partition by cells: imbalance 2 "
+                     "(one rank owns both disks) at the end, the largest",
+                     by_cells.owner_imbalance == 2 &&
+                       by_cells.max_owner_imbalance == 2);
+  mpmcd_tests::check("Owned bodies' dofs, partition by cells: below 2 on "
+                     "average (each rank owns a disk at the start)",
+                     by_cells.mean_owner_imbalance > 1 &&
+                       by_cells.mean_owner_imbalance < 2);
   mpmcd_tests::check("Partition by weight: imbalance at most 1.1 at the start",
                      by_weight.initial_imbalance <= 1.1);
   mpmcd_tests::check("Partition by weight: repartitioned in mid-run",

@@ -397,6 +397,27 @@ namespace mpmcd
     n_tangent_factorisations() const;
 
     /**
+     * The balance of the bodies' own work over the ranks: the degrees of
+     * freedom of the deformable bodies each rank owns (it assembles and
+     * factorises their tangents and solves their compliance columns), the
+     * largest rank's over the mean, at the last choice of the owners. 1 on
+     * one rank or without deformable bodies.
+     */
+    double
+    owner_imbalance() const;
+
+    /**
+     * The mean of owner_imbalance() over the choices of the owners in this
+     * run (one a step, and one more for each retry of a cut step).
+     */
+    double
+    mean_owner_imbalance() const;
+
+    /** The largest owner_imbalance() of the choices in this run. */
+    double
+    max_owner_imbalance() const;
+
+    /**
      * Make the next step renew every tangent ('Solver/Tangent update = when
      * needed'): after a checkpoint, so that a restarted run and the run that
      * goes on factorise the same states.
@@ -430,6 +451,13 @@ namespace mpmcd
     /** Node numbering and owners (source/body/transfer.cc). */
     void
     setup_body_dofs();
+
+    /**
+     * Record owner_imbalance() for the owners just chosen by
+     * setup_body_dofs().
+     */
+    void
+    record_owner_balance();
 
     /** The compact node indices of the points' shape functions. */
     void
@@ -545,6 +573,14 @@ namespace mpmcd
     bool renew_tangents = true;
     /** See n_tangent_factorisations(). */
     unsigned long int n_factorisations = 0;
+    /** See owner_imbalance(). */
+    double last_owner_imbalance = 1;
+    /** The sum of owner_imbalance() over the choices of the owners. */
+    double sum_owner_imbalance = 0;
+    /** See max_owner_imbalance(). */
+    double largest_owner_imbalance = 1;
+    /** The choices of the owners in this run. */
+    unsigned long int n_owner_choices = 0;
   };
 } // namespace mpmcd
 
