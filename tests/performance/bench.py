@@ -6,7 +6,7 @@ Usage:
       [--exe PATH] [--reuse] [--timeout SECONDS]
 
 BENCHMARK is any of hertz, rolling, compaction, cost, needs, adaptive,
-scaling, reproducible, plates, factorisation
+scaling, growth, reproducible, plates, factorisation
 (default: all,
 in this order; scaling runs on 1 and 2 MPI ranks). Each runs mpmcd on a scene of prm/ with --set overrides, one run at
 a time, into build/bench/<benchmark>/<run>/, and then writes
@@ -39,6 +39,7 @@ import bench_cost  # noqa: E402
 import bench_needs  # noqa: E402
 import bench_adaptive  # noqa: E402
 import bench_scaling  # noqa: E402
+import bench_growth  # noqa: E402
 import bench_reproducible  # noqa: E402
 import bench_plates  # noqa: E402
 import bench_factorisation  # noqa: E402
@@ -46,6 +47,7 @@ import bench_factorisation  # noqa: E402
 BENCHMARKS = {m.NAME: m for m in (bench_hertz, bench_rolling,
                                   bench_compaction, bench_cost,
                                   bench_needs, bench_adaptive, bench_scaling,
+                                  bench_growth,
                                   bench_reproducible, bench_plates,
                                   bench_factorisation)}
 

@@ -104,17 +104,18 @@ def read_packing(path):
     return disks, header
 
 
-def make_slab(n, out_root):
-    """The n lowest disks (by their top) of the 1000-disk packing, written
-    to out_root/slab-<n>.txt; returns (path, top of the highest disk)."""
-    disks, header = read_packing(PACKING)
+def make_slab(n, out_root, packing=PACKING):
+    """The n lowest disks (by their top) of `packing` (the 1000-disk one),
+    written to out_root/slab-<n>.txt; returns (path, top of the highest
+    disk)."""
+    disks, header = read_packing(packing)
     disks = sorted(disks, key=lambda d: d[1] + d[2])[:n]
     top = max(d[1] + d[2] for d in disks)
     path = os.path.join(out_root, "slab-%d.txt" % n)
     os.makedirs(out_root, exist_ok=True)
     with open(path, "w") as f:
         f.write("# the %d lowest disks of %s (bench_scaling.py)\n"
-                % (n, os.path.relpath(PACKING, bl.TOP)))
+                % (n, os.path.relpath(packing, bl.TOP)))
         for line in header:
             f.write(line + "\n")
         for d in disks:
@@ -122,17 +123,17 @@ def make_slab(n, out_root):
     return path, top
 
 
-def slab_sets(n, out_root):
-    """--set overrides that make prm/compaction-1000.prm read the slab of
-    n disks: the file, the top wall 0.2 mm above the highest disk (as
-    prm/compaction-1000.prm has it above the packing's box), the grid's
-    top 3 cells above the wall."""
-    path, top = make_slab(n, out_root)
-    h = float(scene_value(SCENE_1000, "Grid/Cell size"))
+def slab_sets(n, out_root, scene=SCENE_1000, packing=PACKING):
+    """--set overrides that make `scene` (prm/compaction-1000.prm) read the
+    slab of n disks of `packing`: the file, the top wall 0.2 mm above the
+    highest disk (as prm/compaction-1000.prm has it above the packing's
+    box), the grid's top 3 cells above the wall."""
+    path, top = make_slab(n, out_root, packing)
+    h = float(scene_value(scene, "Grid/Cell size"))
     lower = [float(v) for v in
-             scene_value(SCENE_1000, "Grid/Lower corner").split(",")]
+             scene_value(scene, "Grid/Lower corner").split(",")]
     upper = [float(v) for v in
-             scene_value(SCENE_1000, "Grid/Upper corner").split(",")]
+             scene_value(scene, "Grid/Upper corner").split(",")]
     wall = top + 2e-4
     cells = math.ceil((wall + 3 * h - lower[1]) / h - 1e-9)
     return [("Packing/File", path),

@@ -46,7 +46,8 @@ FIGURE_DIR = os.path.join(TOP, "doc", "benchmarks")
 
 # The order of the sections in doc/benchmarks.md.
 SECTION_ORDER = ["hertz", "plates", "rolling", "compaction", "cost",
-                 "adaptive", "scaling", "reproducible", "factorisation"]
+                 "adaptive", "scaling", "growth", "reproducible",
+                 "factorisation"]
 
 # The parts of a step that the benchmarks report, in its order. mpmcd's
 # TimerOutput sections are named like the simulator's functions that run
