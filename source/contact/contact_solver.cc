@@ -94,6 +94,40 @@ namespace mpmcd
                                 return entry.first < c;
                               });
     }
+
+
+
+    /**
+     * Give @p column a block, zero where it has none, for the row contact
+     * row_of(*i) of every i in [first, last), sorted by it (a contact may
+     * repeat); @p merged is scratch.
+     */
+    template <typename Iterator, typename RowOf>
+    void
+    make_room(ContactCompliance::Column &column,
+              Iterator                   first,
+              const Iterator             last,
+              const RowOf               &row_of,
+              ContactCompliance::Column &merged)
+    {
+      merged.clear();
+      merged.reserve(column.size() + (last - first));
+      auto it = column.begin();
+      for (; first != last; ++first)
+        {
+          const unsigned int c2 = row_of(*first);
+          if (!merged.empty() && merged.back().first == c2)
+            continue;
+          for (; it != column.end() && it->first < c2; ++it)
+            merged.push_back(*it);
+          if (it != column.end() && it->first == c2)
+            merged.push_back(*it++);
+          else
+            merged.emplace_back(c2, std::array<double, 4>{{0, 0, 0, 0}});
+        }
+      merged.insert(merged.end(), it, column.end());
+      column.swap(merged);
+    }
   } // namespace
 
 
@@ -143,26 +177,16 @@ namespace mpmcd
     const double                    *values,
     const unsigned int               n,
     const bool                       have_rows,
-    const double                     factor)
+    const double                     factor,
+    Column                          &merged)
   {
-    // Make room for every row contact of the block, in order.
     if (!have_rows)
-      {
-        Column merged;
-        merged.reserve(column.size() + row_contacts.size());
-        auto it = column.begin();
-        for (const unsigned int c2 : row_contacts)
-          {
-            for (; it != column.end() && it->first < c2; ++it)
-              merged.push_back(*it);
-            if (it != column.end() && it->first == c2)
-              merged.push_back(*it++);
-            else
-              merged.emplace_back(c2, std::array<double, 4>{{0, 0, 0, 0}});
-          }
-        merged.insert(merged.end(), it, column.end());
-        column.swap(merged);
-      }
+      make_room(
+        column,
+        row_contacts.begin(),
+        row_contacts.end(),
+        [](const unsigned int c2) { return c2; },
+        merged);
     auto it = column.begin();
     for (unsigned int i = 0; i < row_directions.size(); ++i)
       {
@@ -209,6 +233,7 @@ namespace mpmcd
           }
       }
     for_each_index(columns.size(), [&](const unsigned int c) {
+      Column merged;
       for (unsigned int k = 0; k < into[c].size(); ++k)
         {
           const auto [b, j] = into[c][k];
@@ -219,7 +244,8 @@ namespace mpmcd
                         values + offset[b] + j,
                         columns_of[b].size(),
                         k > 0 && into[c][k - 1].first == b,
-                        factor);
+                        factor,
+                        merged);
         }
     });
   }
@@ -240,22 +266,18 @@ namespace mpmcd
       {
         AssertIndexRange(t->column, columns.size());
         Column &column = columns[t->column];
-        merged.clear();
-        merged.reserve(column.size());
-        auto               it = column.begin();
-        const unsigned int c  = t->column;
-        for (; t != terms.end() && t->column == c; ++t)
+        auto    end    = t;
+        while (end != terms.end() && end->column == t->column)
+          ++end;
+        make_room(
+          column, t, end, [](const Term &term) { return term.row; }, merged);
+        auto it = column.begin();
+        for (; t != end; ++t)
           {
-            for (; it != column.end() && it->first < t->row; ++it)
-              merged.push_back(*it);
-            if (it != column.end() && it->first == t->row)
-              merged.push_back(*it++);
-            else if (merged.empty() || merged.back().first != t->row)
-              merged.emplace_back(t->row, std::array<double, 4>{{0, 0, 0, 0}});
-            merged.back().second[t->entry] += t->value;
+            while (it->first < t->row)
+              ++it;
+            it->second[t->entry] += t->value;
           }
-        merged.insert(merged.end(), it, column.end());
-        column.swap(merged);
       }
   }
 

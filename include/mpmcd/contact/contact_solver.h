@@ -144,7 +144,8 @@ namespace mpmcd
      * points at the column's first entry of the row-major block with @p n
      * columns), row i being @p row_directions[i], whose contacts in order
      * are @p row_contacts. First a zero block for each row contact the
-     * column does not have yet, unless @p have_rows, then the values.
+     * column does not have yet, unless @p have_rows, then the values;
+     * @p merged is scratch.
      */
     static void
     add_to_column(Column                          &column,
@@ -154,7 +155,8 @@ namespace mpmcd
                   const double                    *values,
                   const unsigned int               n,
                   const bool                       have_rows,
-                  const double                     factor);
+                  const double                     factor,
+                  Column                          &merged);
   };
 
 
