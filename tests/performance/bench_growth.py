@@ -25,7 +25,10 @@ the points, the first partition, and the exit); and per step each timer
 section (TimerOutput, rank 0) over the steps: the transfers, the contact
 detection (with the start impacts), the assembly and factorisation of the
 tangents, the contact compliance, the contact solve, and the output (the
-statistics row and the VTU/PVD files). The slope is the least-squares
+statistics row and the VTU/PVD files); and one assembly and factorisation
+of all tangents, the section's time per step over the Newton iterations
+per step (a step has one per iteration, and their number differs between
+the cases: 2 to 2.7 here). The slope is the least-squares
 slope of log(time) against log(N) over the four cases: 1 is linear.
 """
 
@@ -52,7 +55,10 @@ DT = 1e-6
 PARTS = [("setup", "setup_s", True),
          ("transfer to grid", "t_transfer_to_grid", False),
          ("contact detection", "t_contact_detection", False),
-         ("assembly and factorisation", "t_assembly_and_factorisation", True),
+         ("assembly and factorisation", "t_assembly_and_factorisation",
+          False),
+         ("one assembly and factorisation (per Newton iteration)",
+          "assembly_per_iteration_s", True),
          ("contact compliance", "t_contact_compliance", False),
          ("contact solve", "t_contact_solve", False),
          ("transfer to points", "t_transfer_to_points", False),
@@ -61,7 +67,8 @@ PARTS = [("setup", "setup_s", True),
 
 CSV_COLUMNS = ["disks", "repeat", "status", "message", "wall_s", "cpu_s",
                "steps", "dofs_mean", "newton_mean", "sweeps_mean",
-               "timer_total_s", "setup_s", "step_s"] + \
+               "timer_total_s", "setup_s", "step_s",
+               "assembly_per_iteration_s"] + \
     [bl.timer_key(s) for s in bl.TIMER_SECTIONS] + \
     ["load", "started", "commit", "settings"]
 
@@ -87,6 +94,11 @@ def finish(rec):
         k = bl.timer_key(s)
         rec[k] = rec[k] / rec["steps"] if ok else nan
     rec["step_s"] = rec["step_s"] / rec["steps"] if ok else nan
+    # one assembly and factorisation of every tangent: a step has as many
+    # as Newton iterations, and those differ between the scenes
+    rec["assembly_per_iteration_s"] = \
+        rec["t_assembly_and_factorisation"] / rec["newton_mean"] if ok \
+        else nan
     return rec
 
 
@@ -144,7 +156,10 @@ def section(ctx, records, disks, steps):
              "the fastest of %d repetitions of each quantity. The setup is "
              "the process's wall time outside the timer (reading the scene "
              "and packing, the grid, the points, the first partition, the "
-             "exit); the rest are timer sections per step. The slope is "
+             "exit); the rest are timer sections per step, and one "
+             "assembly and factorisation (of all tangents) is the section's "
+             "time per step over the step's Newton iterations (%s in the "
+             "four cases: a step assembles once per iteration). The slope is "
              "fitted to log(time) against log(N) by least squares (1: "
              "linear; the target: the setup, the assembly and the output at "
              "most %.1f; a fixed cost, such as the start of the process in "
@@ -152,7 +167,8 @@ def section(ctx, records, disks, steps):
              "smaller than its mean, so the slabs have fewer dofs per disk "
              "than the full box: the slope against the dofs is given as "
              "well." % (steps, max(r["repeat"] for r in records) + 1,
-                        TARGET), ""]
+                        ", ".join(fmt(fastest(records, n, "newton_mean"))
+                                  for n in disks), TARGET), ""]
     header = ["N disks"] + ["%d" % n for n in disks] + [
         "slope against N", "linear?", "slope against dofs"]
     rows = [["dofs"] + [fmt(d, 6) for d in dofs] +
@@ -161,10 +177,17 @@ def section(ctx, records, disks, steps):
         s = slope(disks, table[key])
         verdict = ("yes" if s <= TARGET else "**no**") if named and \
             math.isfinite(s) else ""
-        rows.append([label + (" [s]" if key == "setup_s" else " [s/step]")] +
+        unit = " [s/step]" if key.startswith("t_") or key == "step_s" \
+            else " [s]"
+        rows.append([label + unit] +
                     [fmt(t) for t in table[key]] +
                     [fmt(s), verdict, fmt(slope(dofs, table[key]))])
+    steep = ["%s (%s)" % (label, fmt(slope(disks, table[key])))
+             for label, key, _ in PARTS
+             if slope(disks, table[key]) > TARGET]
     lines += [bl.markdown_table(header, rows), "",
+              "Growing faster than linearly (slope above %.1f): %s." % (
+                  TARGET, ", ".join(steep) if steep else "none"), "",
               "![growth](%s)" % ctx.figure_link(fig), ""]
     return "\n".join(lines)
 
