@@ -59,6 +59,8 @@ PARTS = [("setup", "setup_s", True),
           False),
          ("one assembly and factorisation (per Newton iteration)",
           "assembly_per_iteration_s", True),
+         ("contact detection per candidate", "detection_per_candidate_s",
+          False),
          ("contact compliance", "t_contact_compliance", False),
          ("contact solve", "t_contact_solve", False),
          ("transfer to points", "t_transfer_to_points", False),
@@ -68,7 +70,8 @@ PARTS = [("setup", "setup_s", True),
 CSV_COLUMNS = ["disks", "repeat", "status", "message", "wall_s", "cpu_s",
                "steps", "dofs_mean", "newton_mean", "sweeps_mean",
                "timer_total_s", "setup_s", "step_s",
-               "assembly_per_iteration_s"] + \
+               "assembly_per_iteration_s", "candidates_mean",
+               "detection_per_candidate_s"] + \
     [bl.timer_key(s) for s in bl.TIMER_SECTIONS] + \
     ["load", "started", "commit", "settings"]
 
@@ -99,6 +102,15 @@ def finish(rec):
     rec["assembly_per_iteration_s"] = \
         rec["t_assembly_and_factorisation"] / rec["newton_mean"] if ok \
         else nan
+    # the slabs' lowest disks touch fewer neighbours than the full box's:
+    # the candidates (node contacts examined) per disk grow with N here
+    st = rec.get("stats") or {}
+    cand = st.get("contact_candidates")
+    rec["candidates_mean"] = float(np.mean(cand[st["step"] > 0])) \
+        if ok and cand is not None else nan
+    rec["detection_per_candidate_s"] = \
+        rec["t_contact_detection"] / rec["candidates_mean"] \
+        if ok and rec["candidates_mean"] > 0 else nan
     return rec
 
 
@@ -166,13 +178,22 @@ def section(ctx, records, disks, steps):
              "the setup, lowers it). The lowest disks of the packing are "
              "smaller than its mean, so the slabs have fewer dofs per disk "
              "than the full box: the slope against the dofs is given as "
-             "well." % (steps, max(r["repeat"] for r in records) + 1,
+             "well. The contact candidates per disk (the node contacts "
+             "examined, column contact_candidates) grow with N too: a "
+             "slab's lowest disks touch fewer neighbours than the full "
+             "box's disks, so the detection is also given per "
+             "candidate." % (steps, max(r["repeat"] for r in records) + 1,
                         ", ".join(fmt(fastest(records, n, "newton_mean"))
                                   for n in disks), TARGET), ""]
     header = ["N disks"] + ["%d" % n for n in disks] + [
         "slope against N", "linear?", "slope against dofs"]
+    cands = [fastest(records, n, "candidates_mean") for n in disks]
     rows = [["dofs"] + [fmt(d, 6) for d in dofs] +
-            [fmt(slope(disks, dofs)), "", ""]]
+            [fmt(slope(disks, dofs)), "", ""],
+            ["contact candidates per disk"] +
+            [fmt(c / n) for c, n in zip(cands, disks)] +
+            [fmt(slope(disks, [c / n for c, n in zip(cands, disks)])),
+             "", ""]]
     for label, key, named in PARTS:
         s = slope(disks, table[key])
         verdict = ("yes" if s <= TARGET else "**no**") if named and \
