@@ -228,22 +228,22 @@ namespace mpmcd
             add_columns(bodies, contacts, needed, dt);
           }
         TimerOutput::Scope        t(timer, "solve_contacts");
+        std::vector<double>       v_n;
         const ContactSolverResult result =
           solve_contacts(problem,
                          contacts.forces(),
                          parameters.contact.tolerance,
-                         parameters.contact.max_sweeps);
+                         parameters.contact.max_sweeps,
+                         &v_n);
         total.sweeps += result.sweeps;
         total.converged = result.converged;
         total.change    = result.change;
 
         // The contacts outside G take no force; with the forces found, would
         // their end velocity fall below the bound?
-        Vector<double> v(problem.free_velocity);
-        problem.compliance.vmult_add(v, contacts.forces());
         needed.clear();
         for (unsigned int c = 0; c < n; ++c)
-          if (!contacts.in_compliance[c] && v[2 * c] < problem.lower_bound[c])
+          if (!contacts.in_compliance[c] && v_n[c] < problem.lower_bound[c])
             needed.push_back(c);
         if (needed.empty())
           return total;

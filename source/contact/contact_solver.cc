@@ -297,6 +297,18 @@ namespace mpmcd
 
 
   void
+  ContactCompliance::vmult_add_normal(Vector<double>       &v,
+                                      const Vector<double> &f) const
+  {
+    for (unsigned int c = 0; c < columns.size(); ++c)
+      if (f[2 * c] != 0 || f[2 * c + 1] != 0)
+        for (const auto &[c2, block] : columns[c])
+          v[2 * c2] += block[0] * f[2 * c] + block[1] * f[2 * c + 1];
+  }
+
+
+
+  void
   ContactCompliance::copy_from(const FullMatrix<double> &G)
   {
     reinit(G.m(), G.n());
@@ -328,11 +340,124 @@ namespace mpmcd
 
 
 
+  namespace
+  {
+    /**
+     * Whether every contact of @p problem is frictionless and takes no
+     * tangential force in @p forces: then only the normal entries G(2 c2,
+     * 2 c) are ever used.
+     */
+    bool
+    is_frictionless(const ContactProblem &problem, const Vector<double> &forces)
+    {
+      for (unsigned int c = 0; c < problem.n_contacts(); ++c)
+        if (problem.friction[c] > 0 || forces[2 * c + 1] != 0)
+          return false;
+      return true;
+    }
+
+
+
+    /**
+     * solve_contacts() for a frictionless problem (is_frictionless()): the
+     * same Gauss-Seidel, the same operations on the normal forces and
+     * velocities in the same order (the tangential terms it leaves out are
+     * products with a zero force), on a compact copy of the normal entries
+     * of G (12 bytes an entry instead of 40, and one update instead of two),
+     * since the sweeps are bound by the memory they read.
+     */
+    ContactSolverResult
+    solve_frictionless(const ContactProblem &problem,
+                       Vector<double>       &forces,
+                       const double          tolerance,
+                       const unsigned int    max_sweeps,
+                       std::vector<double>  *normal_velocity)
+    {
+      const unsigned int       n = problem.n_contacts();
+      const auto              &G = problem.compliance;
+      std::vector<std::size_t> start(n + 1, 0);
+      for (unsigned int c = 0; c < n; ++c)
+        start[c + 1] = start[c] + G.column(c).size();
+      std::vector<unsigned int> row;
+      std::vector<double>       value;
+      row.reserve(start[n]);
+      value.reserve(start[n]);
+      // The normal velocities of the current forces, summed in the order of
+      // vmult_add(), and the diagonal entries (zero where none is stored).
+      std::vector<double> v(n), diagonal(n, 0.);
+      for (unsigned int c = 0; c < n; ++c)
+        v[c] = problem.free_velocity[2 * c];
+      for (unsigned int c = 0; c < n; ++c)
+        {
+          for (const auto &[c2, block] : G.column(c))
+            {
+              row.push_back(c2);
+              value.push_back(block[0]);
+              v[c2] += block[0] * forces[2 * c];
+              if (c2 == c)
+                diagonal[c] = block[0];
+            }
+        }
+
+      ContactSolverResult result;
+      for (result.sweeps = 1; result.sweeps <= max_sweeps; ++result.sweeps)
+        {
+          double max_change = 0, max_force = 0;
+          for (unsigned int c = 0; c < n; ++c)
+            {
+              // A contact on no mass has no compliance and takes no force.
+              const double d = diagonal[c];
+              if (d <= 0)
+                continue;
+              const double old_n = forces[2 * c];
+              const double w_n   = v[c] - d * old_n;
+              const double f_n   = w_n >= problem.lower_bound[c] ?
+                                     0. :
+                                     (problem.lower_bound[c] - w_n) / d;
+              const double dn    = f_n - old_n;
+              if (dn != 0)
+                {
+                  for (std::size_t k = start[c]; k < start[c + 1]; ++k)
+                    v[row[k]] += value[k] * dn;
+                  forces[2 * c]     = f_n;
+                  forces[2 * c + 1] = 0;
+                }
+              max_change = std::max(max_change, std::abs(dn));
+              max_force  = std::max(max_force, std::abs(f_n));
+            }
+          result.change = max_force > 0 ? max_change / max_force : 0;
+          if (result.change <= tolerance)
+            {
+              result.converged = true;
+              break;
+            }
+        }
+      if (result.sweeps > max_sweeps)
+        result.sweeps = max_sweeps;
+
+      if (normal_velocity != nullptr)
+        {
+          std::vector<double> &w = *normal_velocity;
+          w.resize(n);
+          for (unsigned int c = 0; c < n; ++c)
+            w[c] = problem.free_velocity[2 * c];
+          for (unsigned int c = 0; c < n; ++c)
+            if (forces[2 * c] != 0)
+              for (std::size_t k = start[c]; k < start[c + 1]; ++k)
+                w[row[k]] += value[k] * forces[2 * c];
+        }
+      return result;
+    }
+  } // namespace
+
+
+
   ContactSolverResult
   solve_contacts(const ContactProblem &problem,
                  Vector<double>       &forces,
                  const double          tolerance,
-                 const unsigned int    max_sweeps)
+                 const unsigned int    max_sweeps,
+                 std::vector<double>  *normal_velocity)
   {
     const unsigned int  n = problem.n_contacts();
     const auto         &G = problem.compliance;
@@ -340,8 +465,13 @@ namespace mpmcd
     if (n == 0)
       {
         result.converged = true;
+        if (normal_velocity != nullptr)
+          normal_velocity->clear();
         return result;
       }
+    if (is_frictionless(problem, forces))
+      return solve_frictionless(
+        problem, forces, tolerance, max_sweeps, normal_velocity);
 
     // Velocities of the current forces, updated incrementally.
     Vector<double> v(problem.free_velocity);
@@ -394,6 +524,15 @@ namespace mpmcd
       }
     if (result.sweeps > max_sweeps)
       result.sweeps = max_sweeps;
+
+    if (normal_velocity != nullptr)
+      {
+        Vector<double> w(problem.free_velocity);
+        G.vmult_add_normal(w, forces);
+        normal_velocity->resize(n);
+        for (unsigned int c = 0; c < n; ++c)
+          (*normal_velocity)[c] = w[2 * c];
+      }
     return result;
   }
 

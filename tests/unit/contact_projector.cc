@@ -12,7 +12,9 @@
 //    stopped early says it has not converged;
 //  * the storage of G: terms added by one sort (add_terms()), and the
 //    blocks of several bodies added at once, column by column, give the
-//    bits of adding them entry by entry.
+//    bits of adding them entry by entry;
+//  * the normal end velocities that solve_contacts() returns are those of
+//    vmult_add() for its forces, to the bit, with and without friction.
 
 #include <mpmcd/contact/contact_solver.h>
 
@@ -484,6 +486,38 @@ namespace
 
 
 
+  // The normal end velocities solve_contacts() returns are v_free + G f of
+  // its forces, as vmult_add() computes them, on the frictionless path (a
+  // compact copy of G's normal entries) and on the frictional one.
+  void
+  test_normal_velocity(std::mt19937 &rng)
+  {
+    for (const double mu_max : {0., 0.8})
+      {
+        bool equal = true;
+        for (unsigned int trial = 0; trial < 10; ++trial)
+          {
+            const unsigned int    n = 12;
+            mpmcd::ContactProblem p = random_problem(n, rng, mu_max);
+            Vector<double>        f(2 * n);
+            std::vector<double>   v_n;
+            mpmcd::solve_contacts(p, f, 1e-13, 100000, &v_n);
+            Vector<double> v(p.free_velocity);
+            p.compliance.vmult_add(v, f);
+            equal = equal && v_n.size() == n;
+            for (unsigned int c = 0; c < n && equal; ++c)
+              equal = v_n[c] == v[2 * c];
+          }
+        mpmcd_tests::check(mu_max == 0 ?
+                             "frictionless: the returned normal velocities = "
+                             "v_free + G f (bits)" :
+                             "frictional: the returned normal velocities = "
+                             "v_free + G f (bits)",
+                           equal);
+      }
+  }
+
+
   void
   test_storage(std::mt19937 &rng)
   {
@@ -561,4 +595,5 @@ main(int argc, char **argv)
   test_frictional(rng);
   test_limits(rng);
   test_storage(rng);
+  test_normal_velocity(rng);
 }

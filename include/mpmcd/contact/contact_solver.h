@@ -117,6 +117,14 @@ namespace mpmcd
     vmult_add(Vector<double> &v, const Vector<double> &f) const;
 
     /**
+     * The normal rows of v += G f: v(2 c) for every contact c, the same
+     * bits as vmult_add() there; the tangential rows of @p v are left as
+     * they are, and the columns of contacts without force are skipped.
+     */
+    void
+    vmult_add_normal(Vector<double> &v, const Vector<double> &f) const;
+
+    /**
      * Set from a dense matrix (for tests), storing the nonzero blocks.
      */
     void
@@ -246,13 +254,18 @@ namespace mpmcd
    * Projected block Gauss-Seidel for @p problem, starting from the forces in
    * @p forces (a warm start) and stopping when the largest change of a force
    * in a sweep, relative to the largest force, is below @p tolerance (a max
-   * norm), or after @p max_sweeps sweeps.
+   * norm), or after @p max_sweeps sweeps. If @p normal_velocity is given,
+   * it returns the normal end velocities of the forces found, entry c the
+   * normal row 2 c of v_free + G f (summed afresh, as
+   * ContactCompliance::vmult_add_normal() does, not the sweeps' running
+   * sums).
    */
   ContactSolverResult
   solve_contacts(const ContactProblem &problem,
                  Vector<double>       &forces,
                  const double          tolerance,
-                 const unsigned int    max_sweeps);
+                 const unsigned int    max_sweeps,
+                 std::vector<double>  *normal_velocity = nullptr);
 
   /**
    * The status of contact @p c in the solution @p forces.
