@@ -3,7 +3,7 @@
 (Time step 1e-7 s, eps1 = 1e-1, eps2 = 1e-3), one core:
 
  (i)   seconds per time step per degree of freedom, against the target
-       2.5e-6 s and the paper's 2.5e-5 s, with the split between the phases
+       2.5e-6 s, issue 21's 1.0e-6 s and the paper's 2.5e-5 s, with the split between the phases
        of a step from the TimerOutput table, for each 'Solver/Tangent
        update' in MODES (Newton's method, and the tangent kept while it
        holds);
@@ -47,6 +47,7 @@ PAPER = [("Time/Time step", "1e-7"),
          ("Solver/Displacement tolerance", "1e-1"),
          ("Solver/Energy tolerance", "1e-3")]
 TARGET_PER_DOF = 2.5e-6
+TARGET_PER_DOF_21 = 1.0e-6      # issue 21's target (with 'when needed')
 PAPER_PER_DOF = 2.5e-5
 PAPER_NEWTON = 7
 TARGET_SLOPE = 1.15
@@ -363,9 +364,12 @@ def report(ctx, records, res, cfg, figures):
                                       fmt(p["per_step_s"]),
                                       fmt(p["dofs_mean"], 4),
                                       fmt(p["newton_mean"])),
-                         "<= %g s (the paper: %g s)" % (TARGET_PER_DOF,
-                                                        PAPER_PER_DOF),
-                         met(p["per_step_per_dof"] <= TARGET_PER_DOF)])
+                         "<= %g s (the paper: %g s); issue 21: <= %g s"
+                         % (TARGET_PER_DOF, PAPER_PER_DOF,
+                            TARGET_PER_DOF_21),
+                         met(p["per_step_per_dof"] <= TARGET_PER_DOF) +
+                         "; issue 21: " +
+                         met(p["per_step_per_dof"] <= TARGET_PER_DOF_21)])
         else:
             rows.append(["(i) seconds per step per dof" + label,
                          "no run succeeded", "<= %g s" % TARGET_PER_DOF,
