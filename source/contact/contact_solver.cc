@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace mpmcd
 {
@@ -343,6 +344,36 @@ namespace mpmcd
   namespace
   {
     /**
+     * Gauss-Seidel sweeps by @p sweep (one sweep over the contacts,
+     * returning the largest change of a force and the largest force) until
+     * the largest change over the largest force is at most @p tolerance, or
+     * @p max_sweeps of them.
+     */
+    template <typename Sweep>
+    ContactSolverResult
+    run_sweeps(const Sweep       &sweep,
+               const double       tolerance,
+               const unsigned int max_sweeps)
+    {
+      ContactSolverResult result;
+      for (result.sweeps = 1; result.sweeps <= max_sweeps; ++result.sweeps)
+        {
+          const auto [max_change, max_force] = sweep();
+          result.change = max_force > 0 ? max_change / max_force : 0;
+          if (result.change <= tolerance)
+            {
+              result.converged = true;
+              break;
+            }
+        }
+      if (result.sweeps > max_sweeps)
+        result.sweeps = max_sweeps;
+      return result;
+    }
+
+
+
+    /**
      * Whether every contact of @p problem is frictionless and takes no
      * tangential force in @p forces: then only the normal entries G(2 c2,
      * 2 c) are ever used.
@@ -399,41 +430,34 @@ namespace mpmcd
             }
         }
 
-      ContactSolverResult result;
-      for (result.sweeps = 1; result.sweeps <= max_sweeps; ++result.sweeps)
-        {
-          double max_change = 0, max_force = 0;
-          for (unsigned int c = 0; c < n; ++c)
-            {
-              // A contact on no mass has no compliance and takes no force.
-              const double d = diagonal[c];
-              if (d <= 0)
-                continue;
-              const double old_n = forces[2 * c];
-              const double w_n   = v[c] - d * old_n;
-              const double f_n   = w_n >= problem.lower_bound[c] ?
-                                     0. :
-                                     (problem.lower_bound[c] - w_n) / d;
-              const double dn    = f_n - old_n;
-              if (dn != 0)
-                {
-                  for (std::size_t k = start[c]; k < start[c + 1]; ++k)
-                    v[row[k]] += value[k] * dn;
-                  forces[2 * c]     = f_n;
-                  forces[2 * c + 1] = 0;
-                }
-              max_change = std::max(max_change, std::abs(dn));
-              max_force  = std::max(max_force, std::abs(f_n));
-            }
-          result.change = max_force > 0 ? max_change / max_force : 0;
-          if (result.change <= tolerance)
-            {
-              result.converged = true;
-              break;
-            }
-        }
-      if (result.sweeps > max_sweeps)
-        result.sweeps = max_sweeps;
+      const auto sweep = [&]() {
+        double max_change = 0, max_force = 0;
+        for (unsigned int c = 0; c < n; ++c)
+          {
+            // A contact on no mass has no compliance and takes no force.
+            const double d = diagonal[c];
+            if (d <= 0)
+              continue;
+            const double old_n = forces[2 * c];
+            const double w_n   = v[c] - d * old_n;
+            const double f_n   = w_n >= problem.lower_bound[c] ?
+                                   0. :
+                                   (problem.lower_bound[c] - w_n) / d;
+            const double dn    = f_n - old_n;
+            if (dn != 0)
+              {
+                for (std::size_t k = start[c]; k < start[c + 1]; ++k)
+                  v[row[k]] += value[k] * dn;
+                forces[2 * c]     = f_n;
+                forces[2 * c + 1] = 0;
+              }
+            max_change = std::max(max_change, std::abs(dn));
+            max_force  = std::max(max_force, std::abs(f_n));
+          }
+        return std::make_pair(max_change, max_force);
+      };
+      const ContactSolverResult result =
+        run_sweeps(sweep, tolerance, max_sweeps);
 
       if (normal_velocity != nullptr)
         {
@@ -481,49 +505,42 @@ namespace mpmcd
     for (unsigned int c = 0; c < n; ++c)
       diagonal[c] = G.block(c, c);
 
-    for (result.sweeps = 1; result.sweeps <= max_sweeps; ++result.sweeps)
-      {
-        double max_change = 0, max_force = 0;
-        for (unsigned int c = 0; c < n; ++c)
-          {
-            const unsigned int           in = 2 * c, it = 2 * c + 1;
-            const double                 old_n = forces[in], old_t = forces[it];
-            const auto                  &column = G.column(c);
-            const std::array<double, 4> *self   = diagonal[c];
-            // A contact on no mass has no compliance and takes no force.
-            if (self == nullptr || (*self)[0] <= 0)
-              continue;
-            const std::array<double, 4> &d = *self;
-            // Velocity without this contact's own contribution.
-            const double w_n  = v[in] - d[0] * old_n - d[1] * old_t;
-            const double w_t  = v[it] - d[2] * old_n - d[3] * old_t;
-            const double g[3] = {d[0], d[1], d[3]};
-            double       f[2];
-            solve_local_contact(
-              g, w_n, w_t, problem.lower_bound[c], problem.friction[c], f);
-            const double dn = f[0] - old_n, dt = f[1] - old_t;
-            if (dn != 0 || dt != 0)
-              {
-                for (const auto &[c2, block] : column)
-                  {
-                    v[2 * c2] += block[0] * dn + block[1] * dt;
-                    v[2 * c2 + 1] += block[2] * dn + block[3] * dt;
-                  }
-                forces[in] = f[0];
-                forces[it] = f[1];
-              }
-            max_change = std::max({max_change, std::abs(dn), std::abs(dt)});
-            max_force  = std::max({max_force, std::abs(f[0]), std::abs(f[1])});
-          }
-        result.change = max_force > 0 ? max_change / max_force : 0;
-        if (result.change <= tolerance)
-          {
-            result.converged = true;
-            break;
-          }
-      }
-    if (result.sweeps > max_sweeps)
-      result.sweeps = max_sweeps;
+    const auto sweep = [&]() {
+      double max_change = 0, max_force = 0;
+      for (unsigned int c = 0; c < n; ++c)
+        {
+          const unsigned int           in = 2 * c, it = 2 * c + 1;
+          const double                 old_n = forces[in], old_t = forces[it];
+          const auto                  &column = G.column(c);
+          const std::array<double, 4> *self   = diagonal[c];
+          // A contact on no mass has no compliance and takes no force.
+          if (self == nullptr || (*self)[0] <= 0)
+            continue;
+          const std::array<double, 4> &d = *self;
+          // Velocity without this contact's own contribution.
+          const double w_n  = v[in] - d[0] * old_n - d[1] * old_t;
+          const double w_t  = v[it] - d[2] * old_n - d[3] * old_t;
+          const double g[3] = {d[0], d[1], d[3]};
+          double       f[2];
+          solve_local_contact(
+            g, w_n, w_t, problem.lower_bound[c], problem.friction[c], f);
+          const double dn = f[0] - old_n, dt = f[1] - old_t;
+          if (dn != 0 || dt != 0)
+            {
+              for (const auto &[c2, block] : column)
+                {
+                  v[2 * c2] += block[0] * dn + block[1] * dt;
+                  v[2 * c2 + 1] += block[2] * dn + block[3] * dt;
+                }
+              forces[in] = f[0];
+              forces[it] = f[1];
+            }
+          max_change = std::max({max_change, std::abs(dn), std::abs(dt)});
+          max_force  = std::max({max_force, std::abs(f[0]), std::abs(f[1])});
+        }
+      return std::make_pair(max_change, max_force);
+    };
+    result = run_sweeps(sweep, tolerance, max_sweeps);
 
     if (normal_velocity != nullptr)
       {
