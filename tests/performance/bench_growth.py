@@ -8,7 +8,7 @@ step grow linearly with the number of bodies, the slope fitted over 30, 200,
 What is run: prm/compaction-5000.prm (5000 disks) and slabs of its packing,
 the N lowest disks (by their top) of prm/packings/compaction-5000.txt for
 N = 30, 200, 1000, with the top wall 0.2 mm above the highest of them and
-the grid's top 3 cells above the wall (bench_scaling.py's slabs; the rest
+the grid's top 3 cells above the wall (the slabs of tests/performance/slabs.py; the rest
 of the scene unchanged). So every case has the same disks, material, cell
 size and points per cell: the bodies are the only thing that grows (a slab
 of 30 disks is a sparse bottom row across the full 100 mm width, so its
@@ -38,8 +38,8 @@ import os
 import numpy as np
 
 import benchlib as bl
-import bench_scaling as bs
 from benchlib import fmt
+from slabs import slab_sets
 
 NAME = "growth"
 SCENE = "prm/compaction-5000.prm"
@@ -81,7 +81,7 @@ def run_of(n, repeat, steps, folder):
             ("Time/End time", "%.9g" % (steps * DT)),
             ("Output/Interval", "1")]
     if n < DISKS[-1]:
-        sets += bs.slab_sets(n, folder, SCENE, PACKING)
+        sets += slab_sets(n, folder, SCENE, PACKING)
     return bl.Run("disks-%d_r%d" % (n, repeat), SCENE, sets,
                   {"disks": n, "repeat": repeat}, "growth")
 

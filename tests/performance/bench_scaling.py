@@ -43,6 +43,7 @@ import sys
 
 import benchlib as bl
 from benchlib import fmt, pct, seconds
+from slabs import slab_sets
 
 NAME = "scaling"
 PACKING = os.path.join(bl.TOP, "prm", "packings", "compaction-1000-tiled.txt")
@@ -87,65 +88,13 @@ class MpiRunner(bl.Runner):
         return cmd
 
 
-def scene_value(scene, key):
-    return bl.read_prm(os.path.join(bl.TOP, scene))[key]
-
-
-def read_packing(path):
-    """The disks of a packing file: [(x, y, r)], and its header lines."""
-    disks, header = [], []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#"):
-                header.append(line.rstrip("\n"))
-            elif line.strip():
-                x, y, r = (float(v) for v in line.split())
-                disks.append((x, y, r))
-    return disks, header
-
-
-def make_slab(n, out_root, packing=PACKING):
-    """The n lowest disks (by their top) of `packing` (the 1000-disk one),
-    written to out_root/slab-<n>.txt; returns (path, top of the highest
-    disk)."""
-    disks, header = read_packing(packing)
-    disks = sorted(disks, key=lambda d: d[1] + d[2])[:n]
-    top = max(d[1] + d[2] for d in disks)
-    path = os.path.join(out_root, "slab-%d.txt" % n)
-    os.makedirs(out_root, exist_ok=True)
-    with open(path, "w") as f:
-        f.write("# the %d lowest disks of %s (bench_scaling.py)\n"
-                % (n, os.path.relpath(packing, bl.TOP)))
-        for line in header:
-            f.write(line + "\n")
-        for d in disks:
-            f.write("%.17g %.17g %.17g\n" % d)
-    return path, top
-
-
-def slab_sets(n, out_root, scene=SCENE_1000, packing=PACKING):
-    """--set overrides that make `scene` (prm/compaction-1000.prm) read the
-    slab of n disks of `packing`: the file, the top wall 0.2 mm above the
-    highest disk (as prm/compaction-1000.prm has it above the packing's
-    box), the grid's top 3 cells above the wall."""
-    path, top = make_slab(n, out_root, packing)
-    h = float(scene_value(scene, "Grid/Cell size"))
-    lower = [float(v) for v in
-             scene_value(scene, "Grid/Lower corner").split(",")]
-    upper = [float(v) for v in
-             scene_value(scene, "Grid/Upper corner").split(",")]
-    wall = top + 2e-4
-    cells = math.ceil((wall + 3 * h - lower[1]) / h - 1e-9)
-    return [("Packing/File", path),
-            ("Walls/top/Point", "0, %.9g" % wall),
-            ("Grid/Upper corner", "%.9g, %.9g" % (upper[0],
-                                                  lower[1] + cells * h))]
-
-
 def short_run(case, scene, disks, ranks, repeat, steps, extra=(), threads=1):
+    # Newton's method in every case, so that the scenes' steps compare
+    # (prm/compaction-1000.prm keeps its tangents over the steps, the other
+    # scenes do not).
     sets = [("Time/Adaptive", "false"), ("Time/Time step", "%g" % DT),
-            ("Time/End time", "%.9g" % (steps * DT * (1 + 1e-6)))] + \
-        list(extra)
+            ("Time/End time", "%.9g" % (steps * DT * (1 + 1e-6))),
+            ("Solver/Tangent update", "every iteration")] + list(extra)
     params = {"case": case, "disks": disks, "ranks": ranks,
               "threads": threads, "repeat": repeat}
     group = "weak" if case.startswith("slab") else \
@@ -258,7 +207,9 @@ def section(ctx, records):
              "machine's two cores are shared with other work (`load`: the "
              "1-minute load average at a run's start; `CPU share`: CPU time "
              "of the run's processes over wall time times ranks)", "",
-             "Short runs of fixed steps of %g us (`Time/Adaptive = false`; "
+             "Short runs of fixed steps of %g us (`Time/Adaptive = false`, "
+             "Newton's method, `Solver/Tangent update = every iteration`, in "
+             "every scene; "
              "steps: %s), up to %d repetitions of each, interleaved; the "
              "fastest repetition is kept (the others only add the machine's "
              "other work). s/step: timer sections 1-5 over the steps (setup "
@@ -526,7 +477,8 @@ def main(ctx, only=None, repeat=None, ranks=None):
                        timeout=ctx.timeout)
     ctx.started[NAME] = datetime.datetime.now()
     ctx.commit[NAME] = bl.git_commit()
-    slab = slab_sets(SLAB, runner.folder) if os.path.isfile(PACKING) else ()
+    slab = (slab_sets(SLAB, runner.folder, SCENE_1000, PACKING)
+            if os.path.isfile(PACKING) else ())
     plan = [("compaction-30", "prm/compaction.prm", 30, 1, (), 1),
             ("compaction-200", "prm/compaction-200.prm", 200, 1, (), 1),
             ("compaction-200", "prm/compaction-200.prm", 200, 2, (), 1),
