@@ -77,6 +77,14 @@ namespace mpmcd
                                          c.values,
                                          c.gradients,
                                          cut ? &bounds : nullptr);
+        }
+    });
+    if (parameters.grid.minimum_node_volume > 0)
+      drop_sparse_nodes();
+    for_each_index(n, [&](const unsigned int b) {
+      for (const unsigned int i : body_points[b])
+        {
+          const PointCache<dim> &c = cache[i];
           local[b].insert(local[b].end(),
                           support_nodes[i].begin(),
                           support_nodes[i].begin() + c.n_nodes);

@@ -171,6 +171,20 @@ namespace mpmcd
         "(it removes the force jumps of the cell-crossing error; near a "
         "wall that cuts a point's domain it is measured 6-7% too soft, see "
         "doc/design.md).");
+      prm.declare_entry(
+        "Minimum node volume",
+        "0",
+        Patterns::Double(0, 0.5),
+        "A node of a deformable body whose points give it less than this "
+        "share of a cell's volume (sum over the points of V_p N_i(x_p), "
+        "over h^dim) is left out of the body, and the shape functions of "
+        "the points that reached it are renormalised over the nodes kept "
+        "(N_i / sum N, a partition of unity again). Such a node sits past "
+        "the body's surface, touched by the edge of one point's domain; "
+        "with almost no mass it moves freely, and its gradient weight lets "
+        "it stretch that point: deep in a compaction, where it lies inside "
+        "a neighbour, a point goes to det F > 2 this way (doc/design.md, "
+        "'Nodes past a body's surface'). 0 keeps every node (the paper's MPM).");
     }
     prm.leave_subsection();
   }
@@ -191,6 +205,7 @@ namespace mpmcd
                                    {{"linear", ShapeFunctions::linear},
                                     {"gimp", ShapeFunctions::gimp}},
                                    "Grid/Shape functions");
+    minimum_node_volume = prm.get_double("Minimum node volume");
     prm.leave_subsection();
     require(cell_size > 0,
             "Parameter 'Grid/Cell size' must be positive, but is " +

@@ -13,6 +13,10 @@
 //  * the wall force of the statistics is the sum of the contact forces and
 //    impulses / dt, and each contact force and impulse lies in the Coulomb
 //    cone.
+// The same with 'Grid/Minimum node volume' (uGIMP with the nodes that get
+// less than 2% of a cell's volume left out and the points' functions
+// renormalised over the rest): the balances hold as before, the body has
+// fewer nodes, and none of them has less than 2% of a cell's mass.
 
 #include <mpmcd/body/point_properties.h>
 #include <mpmcd/simulator.h>
@@ -22,8 +26,10 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "../tests.h"
 
@@ -162,15 +168,45 @@ namespace
     return f;
   }
 
-  // @p scene with the shape functions @p name.
+  // The least share of a cell's volume of a node in the variant
+  // "sparse": uGIMP with 'Grid/Minimum node volume'.
+  constexpr double minimum_node_volume = 0.02;
+
+  // @p scene with the shape functions @p name ("linear", "gimp", or
+  // "sparse").
   std::string
   with_shape_functions(const std::string &scene, const std::string &name)
   {
     const std::string key = "  set Cell size    = 5e-5\n";
     const auto        p   = scene.find(key);
     AssertThrow(p != std::string::npos, ExcInternalError());
-    return scene.substr(0, p + key.size()) + "  set Shape functions = " + name +
-           "\n" + scene.substr(p + key.size());
+    const std::string set = name == "sparse" ?
+                              "  set Shape functions = gimp\n"
+                              "  set Minimum node volume = " +
+                                std::to_string(minimum_node_volume) + "\n" :
+                              "  set Shape functions = " + name + "\n";
+    return scene.substr(0, p + key.size()) + set + scene.substr(p + key.size());
+  }
+
+  // How a variant is named in the log.
+  std::string
+  label(const std::string &name)
+  {
+    return name == "sparse" ? "gimp shape functions, sparse nodes left out" :
+                              name + " shape functions";
+  }
+
+  // The number of body 0's nodes and the least nodal mass over h^dim rho.
+  std::pair<unsigned int, double>
+  node_count_and_least_mass(const mpmcd::Simulator<dim> &sim,
+                            const double                 h,
+                            const double                 rho)
+  {
+    const auto &field = sim.get_body_field(0);
+    double      least = std::numeric_limits<double>::max();
+    for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
+      least = std::min(least, field.mass[k * dim]);
+    return {field.dofs.n_nodes(), least / (h * h * rho)};
   }
 
   // Run @p n_steps single steps and check the balances after each.
@@ -316,12 +352,32 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                 log;
 
-  for (const std::string shape_functions : {"linear", "gimp"})
+  // Body 0's node count with uGIMP, per scene, after the first step.
+  std::map<std::string, unsigned int> gimp_nodes;
+  // With 'sparse', after the first step: fewer nodes than with uGIMP, none
+  // lighter than the bound (less 1% for the points' volume change).
+  const auto check_nodes = [&](const mpmcd::Simulator<dim> &sim,
+                               const std::string           &scene,
+                               const std::string           &shape_functions,
+                               const double                 rho) {
+    const auto [count, least] = node_count_and_least_mass(sim, 5e-5, rho);
+    if (shape_functions == "gimp")
+      gimp_nodes[scene] = count;
+    if (shape_functions != "sparse")
+      return;
+    std::cout << scene << ": " << count << " nodes (uGIMP " << gimp_nodes[scene]
+              << "), least nodal mass / (rho h^2) " << least << std::endl;
+    mpmcd_tests::check("fewer nodes than with uGIMP, none below the bound",
+                       count < gimp_nodes[scene] &&
+                         least > 0.99 * minimum_node_volume);
+  };
+
+  for (const std::string shape_functions : {"linear", "gimp", "sparse"})
     {
       const double rho = 990, R = 5e-4, dt = 1e-7;
       {
-        deallog << "free fall of a moving disk, " << shape_functions
-                << " shape functions" << std::endl;
+        deallog << "free fall of a moving disk, " << label(shape_functions)
+                << std::endl;
         ParameterHandler       prm;
         mpmcd::Parameters<dim> parameters;
         mpmcd_tests::read_scene<dim>(with_shape_functions(R"(
@@ -364,6 +420,7 @@ main(int argc, char **argv)
           std::abs(s.mass / (rho * numbers::PI * R * R) - 1) < 1e-3 &&
             std::abs(s.initial_volume / (numbers::PI * R * R) - 1) < 1e-3);
         check_balances(sim, 5, {}, parameters.physics.gravity, dt, 0);
+        check_nodes(sim, "free fall", shape_functions, rho);
         const mpmcd::Statistics &stats = sim.get_statistics();
         mpmcd_tests::check("x momentum unchanged (1e-12)",
                            std::abs(stats.get("body_0_vx", 5) - 0.3) <
@@ -371,8 +428,8 @@ main(int argc, char **argv)
       }
 
       {
-        deallog << "disk hitting a frictional floor, " << shape_functions
-                << " shape functions" << std::endl;
+        deallog << "disk hitting a frictional floor, " << label(shape_functions)
+                << std::endl;
         ParameterHandler       prm;
         mpmcd::Parameters<dim> parameters;
         mpmcd_tests::read_scene<dim>(with_shape_functions(R"(
@@ -410,6 +467,7 @@ main(int argc, char **argv)
                                      "run_wall_" + shape_functions);
         mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
         check_balances(sim, 10, {"floor"}, parameters.physics.gravity, dt, 0.3);
+        check_nodes(sim, "floor", shape_functions, 990);
         const mpmcd::Statistics &stats   = sim.get_statistics();
         double                   impulse = 0;
         for (unsigned int row = 1; row < stats.n_rows(); ++row)

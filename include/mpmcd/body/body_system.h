@@ -453,6 +453,15 @@ namespace mpmcd
     setup_body_dofs();
 
     /**
+     * 'Grid/Minimum node volume': leave out of each deformable body the
+     * nodes its points give less than that share of a cell's volume, and
+     * renormalise the shape functions of the points that reached them
+     * (source/body/sparse_nodes.cc).
+     */
+    void
+    drop_sparse_nodes();
+
+    /**
      * Record owner_imbalance() for the owners just chosen by
      * setup_body_dofs().
      */

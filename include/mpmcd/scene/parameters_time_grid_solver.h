@@ -98,6 +98,12 @@ namespace mpmcd
     Point<dim> upper;
     /** Linear (Q1) or GIMP shape functions for the points. */
     ShapeFunctions shape_functions;
+    /**
+     * The least share of a cell's volume that a deformable body's points
+     * must give a node for the node to be the body's ('Grid/Minimum node
+     * volume'); 0 keeps every node.
+     */
+    double minimum_node_volume;
   };
 
 
