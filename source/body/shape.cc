@@ -1,4 +1,5 @@
 #include <mpmcd/body/shape.h>
+#include <mpmcd/geometry/surface.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/numbers.h>
@@ -10,6 +11,24 @@
 
 namespace mpmcd
 {
+  namespace
+  {
+    using Triangles = std::vector<std::array<unsigned int, 3>>;
+  } // namespace
+
+
+
+  template <int dim>
+  std::vector<std::array<unsigned int, 3>>
+  Shape<dim>::surface_triangles(const double) const
+  {
+    AssertThrow(dim == 2,
+                ExcMessage("This shape has no triangulated surface in 3D."));
+    return {};
+  }
+
+
+
   template <int dim>
   Disk<dim>::Disk(const Point<dim> &center, const double radius)
     : center(center)
@@ -65,7 +84,13 @@ namespace mpmcd
   std::vector<Point<dim>>
   Disk<dim>::outline(const double spacing) const
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
+    if constexpr (dim == 3)
+      {
+        std::vector<Point<3>> points;
+        Triangles             triangles;
+        geodesic_sphere(center, radius, spacing, points, triangles);
+        return points;
+      }
     // A multiple of four, so that the extreme points in x and y are
     // markers: a disk placed on an axis-parallel wall touches it exactly.
     const unsigned int n =
@@ -81,6 +106,22 @@ namespace mpmcd
         points[i][1] += radius * std::sin(phi);
       }
     return points;
+  }
+
+
+
+  template <int dim>
+  std::vector<std::array<unsigned int, 3>>
+  Disk<dim>::surface_triangles(const double spacing) const
+  {
+    if constexpr (dim == 3)
+      {
+        std::vector<Point<3>> points;
+        Triangles             triangles;
+        geodesic_sphere(center, radius, spacing, points, triangles);
+        return triangles;
+      }
+    return {};
   }
 
 
@@ -139,7 +180,13 @@ namespace mpmcd
   std::vector<Point<dim>>
   Rectangle<dim>::outline(const double spacing) const
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
+    if constexpr (dim == 3)
+      {
+        std::vector<Point<3>> points;
+        Triangles             triangles;
+        box_surface(lower, upper, spacing, points, triangles);
+        return points;
+      }
     const Point<dim>        corners[4] = {lower,
                                           Point<dim>(upper[0], lower[1]),
                                           upper,
@@ -160,12 +207,30 @@ namespace mpmcd
 
 
   template <int dim>
+  std::vector<std::array<unsigned int, 3>>
+  Rectangle<dim>::surface_triangles(const double spacing) const
+  {
+    if constexpr (dim == 3)
+      {
+        std::vector<Point<3>> points;
+        Triangles             triangles;
+        box_surface(lower, upper, spacing, points, triangles);
+        return triangles;
+      }
+    return {};
+  }
+
+
+
+  template <int dim>
   RotatedShape<dim>::RotatedShape(std::unique_ptr<Shape<dim>> shape,
                                   const double                angle)
     : shape(std::move(shape))
     , angle(angle)
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
+    AssertThrow(dim == 2,
+                ExcMessage("A rotated shape is 2D only: in 3D, bodies are "
+                           "axis-parallel boxes or balls."));
     // The bounding box of the turned outline, widened by the outline's
     // chord error.
     const Point<dim> bl      = this->shape->bounding_box_lower();
@@ -345,6 +410,8 @@ namespace mpmcd
 
 
 
+  template class Shape<2>;
+  template class Shape<3>;
   template class Disk<2>;
   template class Disk<3>;
   template class Rectangle<2>;

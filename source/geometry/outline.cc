@@ -1,10 +1,12 @@
 #include <mpmcd/geometry/outline.h>
+#include <mpmcd/geometry/surface.h>
 
 #include <deal.II/base/exceptions.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace mpmcd
 {
@@ -12,7 +14,33 @@ namespace mpmcd
   void
   Outline<dim>::reinit(const std::vector<Point<dim>> &p)
   {
+    AssertThrow(dim == 2 || p.empty(),
+                ExcMessage("A 3D outline is a triangulated surface: "
+                           "initialise it with reinit(points, triangles)."));
     points = p;
+    triangles.clear();
+    anchor_ids.clear();
+    anchor_offsets.clear();
+  }
+
+
+
+  template <int dim>
+  void
+  Outline<dim>::reinit(const std::vector<Point<dim>>                  &p,
+                       const std::vector<std::array<unsigned int, 3>> &t)
+  {
+    AssertThrow(dim == 3,
+                ExcMessage("A 2D outline is a polyline: initialise it with "
+                           "reinit(points)."));
+    for (const auto &triangle : t)
+      for (const unsigned int i : triangle)
+        AssertThrow(i < p.size(),
+                    ExcMessage("A triangle of the surface refers to marker " +
+                               std::to_string(i) + " of " +
+                               std::to_string(p.size()) + "."));
+    points    = p;
+    triangles = t;
     anchor_ids.clear();
     anchor_offsets.clear();
   }
@@ -47,9 +75,47 @@ namespace mpmcd
 
 
   template <int dim>
+  const std::vector<std::array<unsigned int, 3>> &
+  Outline<dim>::facets() const
+  {
+    return triangles;
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  Outline<dim>::n_facets() const
+  {
+    return dim == 2 ? points.size() : triangles.size();
+  }
+
+
+
+  template <int dim>
   void
   Outline<dim>::refine(const double max_spacing)
   {
+    if constexpr (dim == 3)
+      {
+        const bool anchored = has_anchors();
+        if (triangles.empty())
+          return;
+        const std::vector<unsigned int> nearer =
+          bisect_long_edges(points, triangles, max_spacing);
+        if (anchored)
+          {
+            Tensor<1, dim> unset;
+            for (unsigned int d = 0; d < dim; ++d)
+              unset[d] = std::numeric_limits<double>::quiet_NaN();
+            for (const unsigned int i : nearer)
+              {
+                anchor_ids.push_back(anchor_ids[i]);
+                anchor_offsets.push_back(unset);
+              }
+          }
+        return;
+      }
     if (points.size() < 2)
       return;
     const bool                         anchored = has_anchors();
@@ -179,8 +245,14 @@ namespace mpmcd
   Outline<dim>::nearest_crossing(const Point<dim>     &origin,
                                  const Tensor<1, dim> &direction) const
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
     double best = std::numeric_limits<double>::infinity();
+    if constexpr (dim == 3)
+      {
+        for (const auto &t : triangles)
+          add_triangle_crossing(
+            points[t[0]], points[t[1]], points[t[2]], origin, direction, best);
+        return best;
+      }
     for (unsigned int i = 0; i < points.size(); ++i)
       add_crossing(i, origin, direction, best);
     return best;
@@ -195,8 +267,21 @@ namespace mpmcd
     const Tensor<1, dim>            &direction,
     const std::vector<unsigned int> &segments) const
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
     double best = std::numeric_limits<double>::infinity();
+    if constexpr (dim == 3)
+      {
+        for (const unsigned int i : segments)
+          {
+            const auto &t = triangles[i];
+            add_triangle_crossing(points[t[0]],
+                                  points[t[1]],
+                                  points[t[2]],
+                                  origin,
+                                  direction,
+                                  best);
+          }
+        return best;
+      }
     for (const unsigned int i : segments)
       add_crossing(i, origin, direction, best);
     return best;
@@ -210,11 +295,10 @@ namespace mpmcd
     : outline(&outline)
     , bucket_size(bucket_size)
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
     Assert(bucket_size > 0, ExcInternalError());
     const auto        &p = outline.markers();
     const unsigned int n = p.size();
-    for (unsigned int d = 0; d < 2; ++d)
+    for (unsigned int d = 0; d < dim; ++d)
       {
         lowest[d]    = 0;
         n_buckets[d] = 0;
@@ -222,8 +306,8 @@ namespace mpmcd
     first.assign(1, 0);
     if (n == 0)
       return;
-    std::int64_t highest[2];
-    for (unsigned int d = 0; d < 2; ++d)
+    std::int64_t highest[dim];
+    for (unsigned int d = 0; d < dim; ++d)
       {
         lowest[d] = highest[d] = bucket(p[0][d]);
         for (const auto &x : p)
@@ -233,6 +317,11 @@ namespace mpmcd
             highest[d]           = std::max(highest[d], k);
           }
         n_buckets[d] = highest[d] - lowest[d] + 1;
+      }
+    if constexpr (dim == 3)
+      {
+        index_triangles();
+        return;
       }
 
     // The buckets each segment's bounding box covers, counted, then filled
@@ -274,6 +363,114 @@ namespace mpmcd
 
   template <int dim>
   void
+  OutlineSearch<dim>::index_triangles()
+  {
+    if constexpr (dim == 3)
+      {
+        const auto &p = outline->markers();
+        const auto &t = outline->facets();
+        // The buckets each triangle's bounding box covers, counted, then
+        // filled in the order of the triangles.
+        const auto for_each_bucket = [&](const unsigned int i, const auto &f) {
+          std::int64_t lo[dim], hi[dim];
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double a = p[t[i][0]][d], b = p[t[i][1]][d],
+                           c = p[t[i][2]][d];
+              lo[d]          = bucket(std::min({a, b, c})) - lowest[d];
+              hi[d]          = bucket(std::max({a, b, c})) - lowest[d];
+            }
+          for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz)
+            for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
+              for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix)
+                f(ix + n_buckets[0] * (iy + n_buckets[1] * iz));
+        };
+        first.assign(n_buckets[0] * n_buckets[1] * n_buckets[2] + 1, 0);
+        for (unsigned int i = 0; i < t.size(); ++i)
+          for_each_bucket(i, [&](const std::int64_t k) { ++first[k + 1]; });
+        for (std::size_t k = 1; k < first.size(); ++k)
+          first[k] += first[k - 1];
+        bucket_segments.resize(first.back());
+        std::vector<unsigned int> next(first.begin(), first.end() - 1);
+        for (unsigned int i = 0; i < t.size(); ++i)
+          for_each_bucket(i, [&](const std::int64_t k) {
+            bucket_segments[next[k]++] = i;
+          });
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  OutlineSearch<dim>::triangles_near(const Point<dim>          &center,
+                                     const double               radius,
+                                     std::vector<unsigned int> &triangles) const
+  {
+    if constexpr (dim == 3)
+      {
+        std::int64_t lo[dim], hi[dim];
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lo[d] =
+              std::max<std::int64_t>(bucket(center[d] - radius) - lowest[d], 0);
+            hi[d] =
+              std::min<std::int64_t>(bucket(center[d] + radius) - lowest[d],
+                                     n_buckets[d] - 1);
+          }
+        for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz)
+          for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
+            for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix)
+              {
+                const std::int64_t k =
+                  ix + n_buckets[0] * (iy + n_buckets[1] * iz);
+                triangles.insert(triangles.end(),
+                                 bucket_segments.begin() + first[k],
+                                 bucket_segments.begin() + first[k + 1]);
+              }
+        std::sort(triangles.begin(), triangles.end());
+        triangles.erase(std::unique(triangles.begin(), triangles.end()),
+                        triangles.end());
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  OutlineSearch<dim>::keep_triangles_in_cylinder(
+    const Point<dim>          &center,
+    const Tensor<1, dim>      &direction,
+    const double               half_width,
+    std::vector<unsigned int> &triangles) const
+  {
+    const auto  &p    = outline->markers();
+    const auto  &t    = outline->facets();
+    unsigned int kept = 0;
+    for (const unsigned int i : triangles)
+      {
+        const Point<dim> &a = p[t[i][0]];
+        const Point<dim> &b = p[t[i][1]];
+        const Point<dim> &c = p[t[i][2]];
+        Point<dim>        m;
+        for (unsigned int d = 0; d < dim; ++d)
+          m[d] = (a[d] + b[d] + c[d]) / 3;
+        const double r =
+          std::max({m.distance(a), m.distance(b), m.distance(c)});
+        const Tensor<1, dim> v    = m - center;
+        const Tensor<1, dim> perp = v - (v * direction) * direction;
+        // A margin for the crossings add_triangle_crossing() accepts just
+        // outside a triangle, and for round-off.
+        if (perp.norm() <= (half_width + r) * (1 + 1e-9) + 1e-12 * v.norm())
+          triangles[kept++] = i;
+      }
+    triangles.resize(kept);
+  }
+
+
+
+  template <int dim>
+  void
   OutlineSearch<dim>::segments_near(const Point<dim>          &center,
                                     const double               radius,
                                     std::vector<unsigned int> &segments) const
@@ -281,6 +478,11 @@ namespace mpmcd
     segments.clear();
     if (n_buckets[0] == 0)
       return;
+    if constexpr (dim == 3)
+      {
+        triangles_near(center, radius, segments);
+        return;
+      }
     std::int64_t lo[2], hi[2];
     for (unsigned int d = 0; d < 2; ++d)
       {
@@ -311,6 +513,11 @@ namespace mpmcd
                                     const double               half_width,
                                     std::vector<unsigned int> &segments) const
   {
+    if constexpr (dim == 3)
+      {
+        keep_triangles_in_cylinder(center, direction, half_width, segments);
+        return;
+      }
     Tensor<1, dim> tangent;
     tangent[0]              = -direction[1];
     tangent[1]              = direction[0];
@@ -358,7 +565,8 @@ namespace mpmcd
   double
   Outline<dim>::enclosed_area() const
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
+    AssertThrow(dim == 2,
+                ExcMessage("enclosed_area() is 2D: use enclosed_volume()."));
     double             area = 0;
     const unsigned int n    = points.size();
     for (unsigned int i = 0; i < n; ++i)
@@ -368,6 +576,19 @@ namespace mpmcd
         area += a[0] * b[1] - a[1] * b[0];
       }
     return area / 2;
+  }
+
+
+
+  template <int dim>
+  double
+  Outline<dim>::enclosed_volume() const
+  {
+    AssertThrow(dim == 3,
+                ExcMessage("enclosed_volume() is 3D: use enclosed_area()."));
+    if constexpr (dim == 3)
+      return mpmcd::enclosed_volume(points, triangles);
+    return 0;
   }
 
 

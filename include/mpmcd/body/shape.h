@@ -4,6 +4,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,7 +15,8 @@ namespace mpmcd
 
   /**
    * The initial shape of a body: what is inside, its bounding box, and its
-   * outline as a closed polyline.
+   * outline as a closed polyline (2D) or a closed triangulated surface
+   * (3D).
    */
   template <int dim>
   class Shape
@@ -50,17 +52,32 @@ namespace mpmcd
     measure() const = 0;
 
     /**
-     * Points on the outline, in counter-clockwise order, no two farther
-     * apart than @p spacing (2D only).
+     * Points on the outline, in counter-clockwise order, no two
+     * consecutive ones farther apart than @p spacing (2D); the vertices of
+     * surface_triangles() for the same @p spacing (3D).
      */
     virtual std::vector<Point<dim>>
     outline(const double spacing) const = 0;
+
+    /**
+     * The triangles of the closed surface over the points of
+     * outline(@p spacing), as indices into them, counter-clockwise seen
+     * from outside (3D); empty in 2D, where the outline's segments join
+     * consecutive points. This default throws in 3D.
+     */
+    virtual std::vector<std::array<unsigned int, 3>>
+    surface_triangles(const double spacing) const;
   };
 
 
 
   /**
-   * A disk (a ball in 3D).
+   * A disk (a ball in 3D). Its surface in 3D is a geodesic sphere: the
+   * icosahedron with each face split into n^2 triangles, projected onto the
+   * sphere, n the smallest even number for which no edge is longer than
+   * the spacing (even: the six points where the axes through the centre
+   * leave the ball are vertices, so that the ball touches an
+   * axis-parallel wall there).
    */
   template <int dim>
   class Disk : public Shape<dim>
@@ -86,6 +103,9 @@ namespace mpmcd
     std::vector<Point<dim>>
     outline(const double spacing) const override;
 
+    std::vector<std::array<unsigned int, 3>>
+    surface_triangles(const double spacing) const override;
+
   private:
     const Point<dim> center;
     const double     radius;
@@ -94,7 +114,9 @@ namespace mpmcd
 
 
   /**
-   * An axis-parallel rectangle (a box in 3D).
+   * An axis-parallel rectangle (a box in 3D). Its surface in 3D: each face
+   * split into a grid of rectangles no wider than the spacing in either
+   * direction (the diagonals up to sqrt(2) times it), two triangles each.
    */
   template <int dim>
   class Rectangle : public Shape<dim>
@@ -120,6 +142,9 @@ namespace mpmcd
     std::vector<Point<dim>>
     outline(const double spacing) const override;
 
+    std::vector<std::array<unsigned int, 3>>
+    surface_triangles(const double spacing) const override;
+
   private:
     const Point<dim> lower;
     const Point<dim> upper;
@@ -136,7 +161,8 @@ namespace mpmcd
   rotate_about_z(const Tensor<1, dim> &v, const double angle);
 
   /**
-   * A shape turned by an angle about the origin (2D).
+   * A shape turned by an angle about the origin (2D only: the constructor
+   * throws in 3D).
    */
   template <int dim>
   class RotatedShape : public Shape<dim>

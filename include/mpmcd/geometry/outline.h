@@ -7,6 +7,7 @@
 
 #include <deal.II/particles/property_pool.h>
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -16,21 +17,36 @@ namespace mpmcd
   using namespace dealii;
 
   /**
-   * The outline of a body: a closed polyline of massless markers, seeded on
-   * the initial shape and moved every step with the body's nodal
-   * displacement. It gives the geometric gaps of the contact activation and
-   * the particle borders in the output. The markers are the same on every
-   * rank.
+   * The outline of a body: a closed polyline of massless markers in 2D, a
+   * closed triangulated surface over the markers in 3D, seeded on the
+   * initial shape and moved every step with the body's nodal displacement.
+   * It gives the geometric gaps of the contact activation and the particle
+   * borders in the output. The markers are the same on every rank.
+   *
+   * Its facets are the segments from marker i to marker i + 1 (and from the
+   * last to the first) in 2D, the triangles of facets() in 3D, each with its
+   * vertices counter-clockwise seen from outside, so that the normals point
+   * outward.
    */
   template <int dim>
   class Outline
   {
   public:
     /**
-     * Initialise with the markers @p points (counter-clockwise, closed).
+     * Initialise with the markers @p points (counter-clockwise, closed): a
+     * polyline (2D; in 3D only without markers).
      */
     void
     reinit(const std::vector<Point<dim>> &points);
+
+    /**
+     * Initialise with the markers @p points and the triangles
+     * @p triangles over them (3D): a closed surface, each triangle's marker
+     * indices counter-clockwise seen from outside.
+     */
+    void
+    reinit(const std::vector<Point<dim>>                  &points,
+           const std::vector<std::array<unsigned int, 3>> &triangles);
 
     /**
      * The markers.
@@ -51,8 +67,25 @@ namespace mpmcd
     n_markers() const;
 
     /**
+     * The triangles of the surface (3D; empty in 2D, where the facets are
+     * the segments between consecutive markers).
+     */
+    const std::vector<std::array<unsigned int, 3>> &
+    facets() const;
+
+    /**
+     * Number of facets: segments in 2D (the number of markers), triangles
+     * in 3D.
+     */
+    unsigned int
+    n_facets() const;
+
+    /**
      * Insert markers at the midpoints of segments longer than
-     * @p max_spacing.
+     * @p max_spacing (2D: each segment split evenly). In 3D, split the
+     * longest edge of the surface at its midpoint, in both triangles that
+     * share it, until no edge is longer than @p max_spacing; the inserted
+     * markers come after the existing ones, whose indices stay.
      */
     void
     refine(const double max_spacing);
@@ -62,7 +95,9 @@ namespace mpmcd
      * offset @p offsets[i] in that point's initial configuration: the
      * marker sits at x_p + F_p offset (Contact/Outline motion = points).
      * refine() gives an inserted marker the anchor of the nearer end of its
-     * segment and a NaN offset, for the owner to set.
+     * segment and a NaN offset, for the owner to set (in 3D, a marker at
+     * an edge's midpoint takes the anchor of the end with the lower
+     * index).
      */
     void
     set_anchors(const std::vector<types::particle_index> &anchors,
@@ -98,9 +133,10 @@ namespace mpmcd
                      const Tensor<1, dim> &direction) const;
 
     /**
-     * As nearest_crossing(), over the segments @p segments only (segment i
-     * runs from marker i to marker i + 1), in increasing order: the same
-     * result where the nearest crossing is among them.
+     * As nearest_crossing(), over the facets @p segments only (segment i
+     * runs from marker i to marker i + 1 in 2D, triangle i of facets() in
+     * 3D), in increasing order: the same result where the nearest crossing
+     * is among them.
      */
     double
     nearest_crossing(const Point<dim>                &origin,
@@ -113,6 +149,12 @@ namespace mpmcd
     double
     enclosed_area() const;
 
+    /**
+     * Volume enclosed by the surface (3D), by the divergence theorem.
+     */
+    double
+    enclosed_volume() const;
+
   private:
     /**
      * Update @p best with the crossing of segment @p i, if it is nearer.
@@ -124,6 +166,8 @@ namespace mpmcd
                  double               &best) const;
 
     std::vector<Point<dim>> points;
+    /** The triangles (3D). */
+    std::vector<std::array<unsigned int, 3>> triangles;
     /** See set_anchors(); empty if the markers are not attached. */
     std::vector<types::particle_index> anchor_ids;
     /** See set_anchors(). */
@@ -131,12 +175,13 @@ namespace mpmcd
   };
 
   /**
-   * A bucket index of an outline's segments on square buckets of a given
-   * size, for many nearest_crossing() queries near the outline: a query
-   * looks at the segments within a radius of its origin and searches the
-   * whole outline only when the nearest crossing is not among them, so that
-   * it returns exactly what Outline::nearest_crossing() does. Holds a
-   * reference: valid while the outline's markers do not change.
+   * A bucket index of an outline's facets (segments in 2D, triangles in 3D)
+   * on square (cubic) buckets of a given size, for many nearest_crossing()
+   * queries near the outline: a query looks at the facets within a radius
+   * of its origin and searches the whole outline only when the nearest
+   * crossing is not among them, so that it returns exactly what
+   * Outline::nearest_crossing() does. Holds a reference: valid while the
+   * outline's markers and facets do not change.
    */
   template <int dim>
   class OutlineSearch
@@ -148,9 +193,9 @@ namespace mpmcd
     OutlineSearch(const Outline<dim> &outline, const double bucket_size);
 
     /**
-     * The segments whose buckets lie within @p radius (in the max norm) of
-     * @p center, in increasing order, into @p segments: every segment that
-     * reaches into that square is among them.
+     * The facets whose buckets lie within @p radius (in the max norm) of
+     * @p center, in increasing order, into @p segments: every facet that
+     * reaches into that square (cube) is among them.
      */
     void
     segments_near(const Point<dim>          &center,
@@ -190,15 +235,42 @@ namespace mpmcd
     std::int64_t
     bucket(const double x) const;
 
+    /**
+     * Fill the buckets (lowest and n_buckets set) with the outline's
+     * triangles (3D), over their bounding boxes.
+     */
+    void
+    index_triangles();
+
+    /**
+     * segments_near() in 3D: the triangles whose buckets reach the cube of
+     * half-width @p radius about @p center.
+     */
+    void
+    triangles_near(const Point<dim>          &center,
+                   const double               radius,
+                   std::vector<unsigned int> &triangles) const;
+
+    /**
+     * keep_in_strip() in 3D: keep the triangles whose bounding spheres
+     * about their centroids reach into the cylinder of radius
+     * @p half_width about the line through @p center along @p direction.
+     */
+    void
+    keep_triangles_in_cylinder(const Point<dim>          &center,
+                               const Tensor<1, dim>      &direction,
+                               const double               half_width,
+                               std::vector<unsigned int> &triangles) const;
+
     const Outline<dim> *outline;
     double              bucket_size;
     /**
      * The buckets cover the outline's bounding box: lowest bucket index
      * and number of buckets in each direction.
      */
-    std::int64_t lowest[2], n_buckets[2];
+    std::int64_t lowest[dim], n_buckets[dim];
     /**
-     * Bucket k (k = i + n_buckets[0] j) holds the segments
+     * Bucket k (k = i + n_buckets[0] (j + n_buckets[1] l)) holds the facets
      * bucket_segments[first[k]] to bucket_segments[first[k + 1] - 1], in
      * increasing order.
      */
