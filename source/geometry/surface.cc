@@ -41,6 +41,10 @@ namespace mpmcd
                 best = t;
           return;
         }
+      // Not in one plane after all (a degenerate triangle's normal is
+      // round-off): the lines pass each other.
+      if (std::abs(w * m) > 1e-12 * m.norm() * (scale + w.norm()))
+        return;
       // origin + t d = p + s e
       const double mm = m * m;
       const double t  = (cross_product_3d(w, e) * m) / mm;
