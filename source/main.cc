@@ -30,7 +30,40 @@ namespace
     "cores: one each). The environment variable DEAL_II_NUM_THREADS caps\n"
     "either. The results do not depend on the number of threads, to the\n"
     "bit.\n";
-}
+
+
+
+  /**
+   * Read the @p dim-dimensional scene @p filename with @p overrides and run
+   * it (from the checkpoint in @p resume unless that is empty). A failure of
+   * the run is returned as its message, caught while the simulator still
+   * exists so that its destruction does not happen during stack unwinding;
+   * an error in the input throws.
+   */
+  template <int dim>
+  std::string
+  run_scene(const std::string                                      &filename,
+            const std::vector<std::pair<std::string, std::string>> &overrides,
+            const std::string                                      &resume)
+  {
+    dealii::ParameterHandler prm;
+    mpmcd::Parameters<dim>   parameters;
+    mpmcd::read_parameters(filename, overrides, prm, parameters);
+    std::string           failure;
+    mpmcd::Simulator<dim> simulator(parameters, prm, MPI_COMM_WORLD);
+    try
+      {
+        if (!resume.empty())
+          simulator.resume(resume);
+        simulator.run();
+      }
+    catch (const std::exception &e)
+      {
+        failure = mpmcd::error_message(e);
+      }
+    return failure;
+  }
+} // namespace
 
 
 
@@ -140,25 +173,9 @@ main(int argc, char *argv[])
                   dealii::ExcMessage("No parameter file given; see mpmcd "
                                      "--help."));
 
-      dealii::ParameterHandler prm;
-      Parameters<2>            parameters;
-      read_parameters(filename, overrides, prm, parameters);
-      // Catch a failure while the simulator still exists, so that its
-      // destruction does not happen during stack unwinding.
-      std::string failure;
-      {
-        Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
-        try
-          {
-            if (!resume.empty())
-              simulator.resume(resume);
-            simulator.run();
-          }
-        catch (const std::exception &e)
-          {
-            failure = error_message(e);
-          }
-      }
+      const std::string failure = read_dimension(filename, overrides) == 3 ?
+                                    run_scene<3>(filename, overrides, resume) :
+                                    run_scene<2>(filename, overrides, resume);
       AssertThrow(failure.empty(), dealii::ExcMessage(failure));
     }
   catch (const std::exception &e)

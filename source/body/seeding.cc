@@ -64,7 +64,8 @@ namespace mpmcd
             for (unsigned int d = 0; d < dim; ++d)
               {
                 prop[P::velocity + d] = body.velocity[d];
-                if (dim == 2)
+                // About the z axis through the centre (3D too).
+                if (d < 2)
                   prop[P::velocity + d] +=
                     body.angular_velocity * (d == 0 ?
                                                -(seed.location[1] - center[1]) :
@@ -77,8 +78,12 @@ namespace mpmcd
             positions.push_back(seed.location);
             properties.push_back(prop);
           }
-        bodies[b].outline.reinit(
-          shape->outline(parameters.contact.outline_spacing * h));
+        const double spacing = parameters.contact.outline_spacing * h;
+        if constexpr (dim == 3)
+          bodies[b].outline.reinit(shape->outline(spacing),
+                                   shape->surface_triangles(spacing));
+        else
+          bodies[b].outline.reinit(shape->outline(spacing));
         if (parameters.contact.outline_motion == OutlineMotion::points &&
             !body.rigid && !seeds.empty())
           {
@@ -214,4 +219,5 @@ namespace mpmcd
 
 
   template class BodySystem<2>;
+  template class BodySystem<3>;
 } // namespace mpmcd

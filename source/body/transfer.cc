@@ -575,4 +575,5 @@ namespace mpmcd
 
 
   template class BodySystem<2>;
+  template class BodySystem<3>;
 } // namespace mpmcd

@@ -253,4 +253,5 @@ namespace mpmcd
 
 
   template class Compliance<2>;
+  template class Compliance<3>;
 } // namespace mpmcd

@@ -91,7 +91,11 @@ namespace mpmcd
                                            const unsigned int     w,
                                            ContactSet<dim>       &contacts)
   {
-    AssertThrow(dim == 2, ExcNotImplemented());
+    if constexpr (dim == 3)
+      {
+        find_wall_plane_contacts(bodies, walls, b, w, contacts);
+        return;
+      }
     if (parameters.contact.wall_contacts == WallContacts::lines_and_outline)
       {
         find_wall_line_and_outline_contacts(bodies, walls, b, w, contacts);
@@ -567,4 +571,5 @@ namespace mpmcd
 
 
   template class ContactDetector<2>;
+  template class ContactDetector<3>;
 } // namespace mpmcd

@@ -311,5 +311,7 @@ namespace mpmcd
 
 
   template struct ContactPoint<2>;
+  template struct ContactPoint<3>;
   template class ContactSet<2>;
+  template class ContactSet<3>;
 } // namespace mpmcd

@@ -64,4 +64,10 @@ namespace mpmcd
                    const double,
                    BodySystem<2> &,
                    ContactSet<2> &);
+  template void
+  apply_impacts<3>(const Parameters<3> &,
+                   const Walls<3> &,
+                   const double,
+                   BodySystem<3> &,
+                   ContactSet<3> &);
 } // namespace mpmcd

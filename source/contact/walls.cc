@@ -153,4 +153,5 @@ namespace mpmcd
 
 
   template class Walls<2>;
+  template class Walls<3>;
 } // namespace mpmcd

@@ -228,7 +228,11 @@ namespace mpmcd
               const std::string name =
                 "outlines-" + Utilities::int_to_string(output_index, 5) +
                 ".vtu";
-              write_outlines(dir + "/" + name, lines);
+              std::vector<std::vector<std::array<unsigned int, 3>>> triangles;
+              if constexpr (dim == 3)
+                for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
+                  triangles.push_back(bodies.body(b).outline.facets());
+              write_outlines(dir + "/" + name, lines, triangles);
               outline_records.emplace_back(clock.time(), name);
               // The outlines are .vtu files in either format.
               write_pvd(dir + "/outlines.pvd", outline_records);
@@ -416,4 +420,5 @@ namespace mpmcd
 
 
   template class Postprocessor<2>;
+  template class Postprocessor<3>;
 } // namespace mpmcd

@@ -236,12 +236,21 @@ namespace mpmcd
 
   template <int dim>
   void
-  write_outlines(const std::string                          &filename,
-                 const std::vector<std::vector<Point<dim>>> &outlines)
+  write_outlines(
+    const std::string                                           &filename,
+    const std::vector<std::vector<Point<dim>>>                  &outlines,
+    const std::vector<std::vector<std::array<unsigned int, 3>>> &triangles)
   {
     unsigned int n_points = 0;
     for (const auto &o : outlines)
       n_points += o.size();
+    unsigned int n_cells = outlines.size();
+    if (!triangles.empty())
+      {
+        n_cells = 0;
+        for (const auto &t : triangles)
+          n_cells += t.size();
+      }
 
     std::ofstream out(filename);
     out << std::setprecision(10);
@@ -250,7 +259,7 @@ namespace mpmcd
            "byte_order=\"LittleEndian\">\n"
         << "<UnstructuredGrid>\n"
         << "<Piece NumberOfPoints=\"" << n_points << "\" NumberOfCells=\""
-        << outlines.size() << "\">\n"
+        << n_cells << "\">\n"
         << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
            "format=\"ascii\">\n";
     for (const auto &o : outlines)
@@ -264,27 +273,49 @@ namespace mpmcd
         << "<DataArray type=\"Int64\" Name=\"connectivity\" "
            "format=\"ascii\">\n";
     unsigned int first = 0;
-    for (const auto &o : outlines)
+    if (triangles.empty())
       {
-        for (unsigned int i = 0; i < o.size(); ++i)
-          out << first + i << ' ';
-        if (!o.empty())
-          out << first;
-        out << '\n';
-        first += o.size();
+        for (const auto &o : outlines)
+          {
+            for (unsigned int i = 0; i < o.size(); ++i)
+              out << first + i << ' ';
+            if (!o.empty())
+              out << first;
+            out << '\n';
+            first += o.size();
+          }
+        out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
+               "format=\"ascii\">\n";
+        unsigned int offset = 0;
+        for (const auto &o : outlines)
+          {
+            offset += o.size() + (o.empty() ? 0 : 1);
+            out << offset << ' ';
+          }
+        out << "\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
+               "format=\"ascii\">\n";
+        for (unsigned int b = 0; b < outlines.size(); ++b)
+          out << "4 ";
       }
-    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
-           "format=\"ascii\">\n";
-    unsigned int offset = 0;
-    for (const auto &o : outlines)
+    else
       {
-        offset += o.size() + (o.empty() ? 0 : 1);
-        out << offset << ' ';
+        // VTK_TRIANGLE (5) cells.
+        for (unsigned int b = 0; b < outlines.size(); ++b)
+          {
+            for (const auto &t : triangles[b])
+              out << first + t[0] << ' ' << first + t[1] << ' ' << first + t[2]
+                  << '\n';
+            first += outlines[b].size();
+          }
+        out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
+               "format=\"ascii\">\n";
+        for (unsigned int c = 1; c <= n_cells; ++c)
+          out << 3 * c << ' ';
+        out << "\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
+               "format=\"ascii\">\n";
+        for (unsigned int c = 0; c < n_cells; ++c)
+          out << "5 ";
       }
-    out << "\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
-           "format=\"ascii\">\n";
-    for (unsigned int b = 0; b < outlines.size(); ++b)
-      out << "4 ";
     out << "\n</DataArray>\n</Cells>\n<PointData Scalars=\"body_id\">\n"
         << "<DataArray type=\"Int32\" Name=\"body_id\" format=\"ascii\">\n";
     for (unsigned int b = 0; b < outlines.size(); ++b)
@@ -354,8 +385,10 @@ namespace mpmcd
   template class PointOutput<3>;
   template void
   write_outlines(const std::string &,
-                 const std::vector<std::vector<Point<2>>> &);
+                 const std::vector<std::vector<Point<2>>> &,
+                 const std::vector<std::vector<std::array<unsigned int, 3>>> &);
   template void
   write_outlines(const std::string &,
-                 const std::vector<std::vector<Point<3>>> &);
+                 const std::vector<std::vector<Point<3>>> &,
+                 const std::vector<std::vector<std::array<unsigned int, 3>>> &);
 } // namespace mpmcd

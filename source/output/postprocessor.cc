@@ -195,7 +195,9 @@ namespace mpmcd
     // angular velocity. Minima: the points' distance to each wall.
     // With 'Solver/Reproducible sums' they are exact, the same on any
     // number of ranks (the spin is a small difference of large moments).
-    const unsigned int per = 1 + 2 * dim + 3;
+    // 2D: m x^2, m y^2, m (x v_y - y v_x); 3D: the six m x_i x_j and the
+    // three components of m x cross v.
+    const unsigned int per = 1 + 2 * dim + (dim == 2 ? 3 : 9);
     TermSum            terms(3 + nb * per, parameters.solver.reproducible_sums);
     std::vector<double> minima(nw, std::numeric_limits<double>::max());
     for (const auto &particle : bodies.get_particle_handler())
@@ -230,9 +232,24 @@ namespace mpmcd
             terms.add(body + 1 + d, m * x[d]);
             terms.add(body + 1 + dim + d, m * v[d]);
           }
-        terms.add(body + 1 + 2 * dim, m * x[0] * x[0]);
-        terms.add(body + 2 + 2 * dim, m * x[1] * x[1]);
-        terms.add(body + 3 + 2 * dim, m * (x[0] * v[1] - x[1] * v[0]));
+        if constexpr (dim == 2)
+          {
+            terms.add(body + 1 + 2 * dim, m * x[0] * x[0]);
+            terms.add(body + 2 + 2 * dim, m * x[1] * x[1]);
+            terms.add(body + 3 + 2 * dim, m * (x[0] * v[1] - x[1] * v[0]));
+          }
+        else
+          {
+            const Tensor<1, dim> r = x, L = cross_product_3d(r, v);
+            for (unsigned int k = 0; k < 6; ++k)
+              {
+                const auto ij =
+                  SymmetricTensor<2, dim>::unrolled_to_component_indices(k);
+                terms.add(body + 1 + 2 * dim + k, m * x[ij[0]] * x[ij[1]]);
+              }
+            for (unsigned int d = 0; d < dim; ++d)
+              terms.add(body + 7 + 2 * dim + d, m * L[d]);
+          }
         for (unsigned int w = 0; w < nw; ++w)
           {
             minima[w] =
@@ -317,6 +334,8 @@ namespace mpmcd
         const std::string prefix = "wall_" + wall.name + "_";
         statistics.add_value(prefix + "fx", force[0]);
         statistics.add_value(prefix + "fy", force[1]);
+        if constexpr (dim == 3)
+          statistics.add_value(prefix + "fz", force[2]);
         statistics.add_value(prefix + "position",
                              wall.control == WallControl::stress ?
                                (walls.state(w).point - wall.point) *
@@ -331,19 +350,55 @@ namespace mpmcd
           const double     *body   = &sums[3 + b * per];
           const std::string prefix = "body_" + std::to_string(b) + "_";
           const double      m      = body[0];
-          const double      cx = body[1] / m, cy = body[2] / m;
-          const double      vx = body[1 + dim] / m, vy = body[2 + dim] / m;
-          // About the centre of mass: L = L_0 - m c x v_c, I = I_0 - m |c|^2.
-          const double inertia =
-            body[1 + 2 * dim] + body[2 + 2 * dim] - m * (cx * cx + cy * cy);
-          const double momentum = body[3 + 2 * dim] - m * (cx * vy - cy * vx);
-          statistics.add_value(prefix + "mass", m);
-          statistics.add_value(prefix + "cx", cx);
-          statistics.add_value(prefix + "cy", cy);
-          statistics.add_value(prefix + "vx", vx);
-          statistics.add_value(prefix + "vy", vy);
-          statistics.add_value(prefix + "omega",
-                               inertia > 0 ? momentum / inertia : 0.);
+          if constexpr (dim == 2)
+            {
+              const double cx = body[1] / m, cy = body[2] / m;
+              const double vx = body[1 + dim] / m, vy = body[2 + dim] / m;
+              // About the centre of mass: L = L_0 - m c x v_c,
+              // I = I_0 - m |c|^2.
+              const double inertia =
+                body[1 + 2 * dim] + body[2 + 2 * dim] - m * (cx * cx + cy * cy);
+              const double momentum =
+                body[3 + 2 * dim] - m * (cx * vy - cy * vx);
+              statistics.add_value(prefix + "mass", m);
+              statistics.add_value(prefix + "cx", cx);
+              statistics.add_value(prefix + "cy", cy);
+              statistics.add_value(prefix + "vx", vx);
+              statistics.add_value(prefix + "vy", vy);
+              statistics.add_value(prefix + "omega",
+                                   inertia > 0 ? momentum / inertia : 0.);
+            }
+          else
+            {
+              // About the centre of mass: L = L_0 - m c x v_c, and the
+              // inertia tensor I = tr(S) 1 - S of the second moments
+              // S = S_0 - m c c; omega = I^-1 L.
+              Tensor<1, dim>          c, vc, L;
+              SymmetricTensor<2, dim> S;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  c[d]  = body[1 + d] / m;
+                  vc[d] = body[1 + dim + d] / m;
+                  L[d]  = body[7 + 2 * dim + d];
+                }
+              for (unsigned int k = 0; k < 6; ++k)
+                S.access_raw_entry(k) = body[1 + 2 * dim + k];
+              S -= m * symmetrize(outer_product(c, c));
+              L -= m * cross_product_3d(c, vc);
+              const SymmetricTensor<2, dim> inertia =
+                trace(S) * unit_symmetric_tensor<dim>() - S;
+              const Tensor<1, dim> omega = determinant(inertia) > 0 ?
+                                             invert(inertia) * L :
+                                             Tensor<1, dim>();
+              statistics.add_value(prefix + "mass", m);
+              const char *axes = "xyz";
+              for (unsigned int d = 0; d < dim; ++d)
+                statistics.add_value(prefix + "c" + axes[d], c[d]);
+              for (unsigned int d = 0; d < dim; ++d)
+                statistics.add_value(prefix + "v" + axes[d], vc[d]);
+              for (unsigned int d = 0; d < dim; ++d)
+                statistics.add_value(prefix + "omega_" + axes[d], omega[d]);
+            }
         }
 
     Tensor<1, dim> mass_moment;
@@ -558,4 +613,5 @@ namespace mpmcd
 
 
   template class Postprocessor<2>;
+  template class Postprocessor<3>;
 } // namespace mpmcd

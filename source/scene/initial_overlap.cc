@@ -20,9 +20,9 @@ namespace mpmcd
     const unsigned int n = parameters.bodies.size();
     if (n < 2)
       return;
-    const double h           = parameters.grid.cell_size;
-    const double tolerance   = 1e-9 * h;
-    const double area_margin = 1e-9 * h * h;
+    const double                  h           = parameters.grid.cell_size;
+    const double                  tolerance   = 1e-9 * h;
+    [[maybe_unused]] const double area_margin = 1e-9 * h * h;
 
     std::vector<Point<dim>> lower(n), upper(n);
     Point<dim>              all_lower, all_upper;
@@ -137,13 +137,38 @@ namespace mpmcd
                              format_number(distance) + " m apart") +
                           ")";
                 }
-              else
+              else if constexpr (dim == 2)
                 {
                   const double area =
                     overlap_measure(p.create_shape()->outline(h / 4),
                                     q.create_shape()->outline(h / 4));
                   if (area > area_margin)
                     how = "by an area of " + format_number(area) + " m^2";
+                }
+              else
+                {
+                  // 3D: balls and boxes (axis-parallel): two boxes overlap
+                  // by their bounding boxes' intersection (which is not
+                  // empty here), a ball and a box where the box's point
+                  // nearest the centre lies inside the ball.
+                  const bool p_ball = p.shape == BodyShape::disk;
+                  const bool q_ball = q.shape == BodyShape::disk;
+                  if (!p_ball && !q_ball)
+                    how = "(their boxes intersect)";
+                  else
+                    {
+                      const unsigned int ball = p_ball ? a : b;
+                      const unsigned int box  = p_ball ? b : a;
+                      const Point<dim>  &x    = parameters.bodies[ball].center;
+                      Point<dim>         nearest;
+                      for (unsigned int d = 0; d < dim; ++d)
+                        nearest[d] =
+                          std::clamp(x[d], lower[box][d], upper[box][d]);
+                      const double depth =
+                        parameters.bodies[ball].radius - x.distance(nearest);
+                      if (depth > tolerance)
+                        how = "by " + format_number(depth) + " m";
+                    }
                 }
               AssertThrow(how.empty(),
                           ExcMessage(
@@ -160,4 +185,6 @@ namespace mpmcd
 
   template void
   check_initial_overlaps(const Parameters<2> &);
+  template void
+  check_initial_overlaps(const Parameters<3> &);
 } // namespace mpmcd

@@ -120,6 +120,13 @@ namespace mpmcd
     const unsigned int              n_bodies,
     const std::vector<std::string> &wall_names)
   {
+    prm.declare_entry("Dimension",
+                      "2",
+                      Patterns::Integer(2, 3),
+                      "The space dimension of the scene: 2 (disks and "
+                      "rectangles in plane strain or plane stress) or 3 "
+                      "(balls and boxes). Every point and vector of the file "
+                      "has this many components.");
     TimeParameters::declare_parameters(prm);
     GridParameters<dim>::declare_parameters(prm);
     SolverParameters::declare_parameters(prm);
@@ -169,6 +176,10 @@ namespace mpmcd
   void
   Parameters<dim>::parse_parameters(ParameterHandler &prm)
   {
+    AssertThrow(prm.get_integer("Dimension") == dim,
+                ExcMessage("Parameter 'Dimension' is " + prm.get("Dimension") +
+                           ", but the scene is read as " + std::to_string(dim) +
+                           "-dimensional."));
     time.parse_parameters(prm);
     grid.parse_parameters(prm);
     solver.parse_parameters(prm);
@@ -257,6 +268,35 @@ namespace mpmcd
           }
         else
           physics.gravity = rotate_about_z(physics.gravity, -angle);
+      }
+
+    if (dim == 3)
+      {
+        // What 3D does not have yet (issue 22).
+        require(
+          contact.body_friction == 0,
+          "Parameter 'Contact/Friction coefficient': friction is implemented in 2D "
+          "only; with 'Dimension' = 3 set it to 0.");
+        for (const auto &wall : walls)
+          require(
+            wall.friction == 0,
+            "Parameter 'Walls/" + wall.name +
+              "/Friction coefficient': friction is implemented in 2D only; with "
+              "'Dimension' = 3 set it to 0.");
+        require(bodies.size() == 1,
+                "Parameter 'Bodies/Number of bodies': contact between bodies "
+                "is implemented in 2D only; with 'Dimension' = 3 give one "
+                "body.");
+        require(contact.wall_contacts == WallContacts::grid_lines &&
+                  contact.wall_points_per_cell == 1,
+                "Parameter 'Contact/Wall contacts': with 'Dimension' = 3 "
+                "only 'grid lines' with 'Wall points per cell' = 1 is "
+                "implemented.");
+        for (unsigned int b = 0; b < bodies.size(); ++b)
+          require(!bodies[b].rigid,
+                  body_name(b) +
+                    ": rigid bodies are implemented in 2D only; with "
+                    "'Dimension' = 3 make it deformable.");
       }
 
     // 'Output' last: its rule is checked after those of 'Load balance'.
@@ -365,6 +405,30 @@ namespace mpmcd
     if (parameters.input_directory.empty())
       parameters.input_directory = ".";
     parameters.parse_parameters(prm);
+  }
+
+
+
+  unsigned int
+  read_dimension(
+    const std::string                                      &filename,
+    const std::vector<std::pair<std::string, std::string>> &overrides)
+  {
+    {
+      std::ifstream in(filename);
+      AssertThrow(std::filesystem::is_regular_file(filename) && in.good(),
+                  ExcMessage("Cannot open the parameter file '" + filename +
+                             "': no such file, or not readable."));
+    }
+    // Only 'Dimension' is declared: the rest, whose patterns depend on it,
+    // is skipped.
+    ParameterHandler first;
+    first.declare_entry("Dimension", "2", Patterns::Integer(2, 3));
+    first.parse_input(filename, "", true);
+    for (const auto &o : overrides)
+      if (o.first == "Dimension")
+        set_parameter(first, o.first, o.second);
+    return first.get_integer("Dimension");
   }
 
 

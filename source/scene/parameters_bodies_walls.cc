@@ -76,7 +76,8 @@ namespace mpmcd
                       "0",
                       Patterns::Double(),
                       "Initial angular velocity about the body's centre "
-                      "of mass [rad/s] (2D), added to 'Velocity'.",
+                      "of mass [rad/s], added to 'Velocity'; in 3D about "
+                      "the axis through it parallel to z.",
                       listed);
     prm.declare_entry(
       "Rigid",
@@ -278,6 +279,9 @@ namespace mpmcd
     require(box_names.empty() || box_names.size() == 4,
             "Parameter 'Box/Walls' must name four walls (left, right, bottom, "
             "top) or none.");
+    require(dim == 2 || box_names.empty(),
+            "Parameter 'Box/Walls': the box is implemented in 2D only; with "
+            "'Dimension' = 3 leave it empty.");
     this->walls.clear();
     for (const auto &name : box_names)
       this->walls.push_back(find_wall(walls, name, "Box/Walls"));

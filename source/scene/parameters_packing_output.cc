@@ -109,6 +109,14 @@ namespace mpmcd
     random.upper               = Point<2>(upper[0], upper[1]);
     random.minimum_gap         = prm.get_double("Minimum gap");
     random.seed                = prm.get_integer("Seed");
+    if (dim == 3 && source != PackingSource::none)
+      {
+        prm.leave_subsection();
+        require(false,
+                "Parameter 'Packing/Source': packings are implemented in 2D "
+                "only; with 'Dimension' = 3 leave it 'none' and give the "
+                "bodies in 'Bodies'.");
+      }
     std::vector<PackedDisk> disks;
     if (source == PackingSource::file)
       {

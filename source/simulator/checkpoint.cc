@@ -80,9 +80,27 @@ namespace mpmcd
         if (outline.has_anchors())
           offsets = outline.offsets();
         ar &markers &anchors &offsets;
+        // 3D: the surface's triangles, three marker indices each.
+        std::vector<unsigned int> corners;
+        if constexpr (dim == 3)
+          {
+            for (const auto &triangle : outline.facets())
+              corners.insert(corners.end(), triangle.begin(), triangle.end());
+            ar &corners;
+          }
         if (Archive::is_loading::value)
           {
-            outline.reinit(markers);
+            if constexpr (dim == 3)
+              {
+                std::vector<std::array<unsigned int, 3>> triangles(
+                  corners.size() / 3);
+                for (std::size_t i = 0; i < triangles.size(); ++i)
+                  for (unsigned int j = 0; j < 3; ++j)
+                    triangles[i][j] = corners[3 * i + j];
+                outline.reinit(markers, triangles);
+              }
+            else
+              outline.reinit(markers);
             if (!anchors.empty())
               outline.set_anchors(anchors, offsets);
           }
@@ -265,4 +283,5 @@ namespace mpmcd
 
 
   template class Simulator<2>;
+  template class Simulator<3>;
 } // namespace mpmcd

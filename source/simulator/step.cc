@@ -206,4 +206,5 @@ namespace mpmcd
 
 
   template class Simulator<2>;
+  template class Simulator<3>;
 } // namespace mpmcd

@@ -65,6 +65,19 @@ namespace mpmcd
                             ContactSet<dim>       &contacts);
 
     /**
+     * The contacts of find_wall_contacts() in 3D (source/contact/
+     * wall_contacts_3d.cc): where the wall's plane crosses the grid lines
+     * along the grid axis closest to its normal, one per column of the
+     * other two coordinates, the 2D 'grid lines' rule on planes.
+     */
+    void
+    find_wall_plane_contacts(const BodySystem<dim> &bodies,
+                             const Walls<dim>      &walls,
+                             const unsigned int     b,
+                             const unsigned int     w,
+                             ContactSet<dim>       &contacts);
+
+    /**
      * Contacts between body @p b and wall @p w on the body's outline: one at
      * the marker closest to the wall in every cell with markers within the
      * activation distance.

@@ -4,6 +4,8 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/tensor.h>
 
+#include <cmath>
+
 namespace mpmcd
 {
   using namespace dealii;
@@ -48,6 +50,26 @@ namespace mpmcd
     t[0] = -n[1];
     t[1] = n[0];
     return t;
+  }
+
+  /**
+   * The first tangent of the 3D frame: the unit vector normal to @p n in the
+   * plane of n and the coordinate axis along which n is smallest (the second
+   * tangent would be n x t; friction in 3D is not implemented yet, so only
+   * the normal enters the contact problem).
+   */
+  template <>
+  inline Tensor<1, 3>
+  ContactFrame<3>::tangent(const Tensor<1, 3> &n)
+  {
+    unsigned int smallest = 0;
+    for (unsigned int d = 1; d < 3; ++d)
+      if (std::abs(n[d]) < std::abs(n[smallest]))
+        smallest = d;
+    Tensor<1, 3> t;
+    t[smallest] = 1;
+    t -= (t * n) * n;
+    return t / t.norm();
   }
 } // namespace mpmcd
 

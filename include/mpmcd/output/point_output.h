@@ -5,6 +5,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
 
+#include <array>
 #include <fstream>
 #include <string>
 #include <utility>
@@ -95,12 +96,15 @@ namespace mpmcd
 
   /**
    * Write the closed polylines @p outlines (one per body) as a serial VTU
-   * file with a `body_id` point array.
+   * file with a `body_id` point array; in 3D, with @p triangles (per body,
+   * three marker indices each), the closed triangulated surfaces instead.
    */
   template <int dim>
   void
   write_outlines(const std::string                          &filename,
-                 const std::vector<std::vector<Point<dim>>> &outlines);
+                 const std::vector<std::vector<Point<dim>>> &outlines,
+                 const std::vector<std::vector<std::array<unsigned int, 3>>>
+                   &triangles = {});
 
   /**
    * Write a `.pvd` record of (time, file) pairs.

@@ -108,6 +108,16 @@ namespace mpmcd
     Parameters<dim>                                        &parameters);
 
   /**
+   * The value of 'Dimension' in @p filename, or in @p overrides if they set
+   * it (2 if neither does): which instantiation of the program reads the
+   * scene.
+   */
+  unsigned int
+  read_dimension(
+    const std::string                                      &filename,
+    const std::vector<std::pair<std::string, std::string>> &overrides);
+
+  /**
    * Set the entry at @p path ("Section/Subsection/Name") of @p prm to
    * @p value, checking it against its pattern.
    */

@@ -1,0 +1,2 @@
+DEAL_II_PICKUP_TESTS()
+mpmcd_setup_tests()
