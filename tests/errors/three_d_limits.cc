@@ -1,0 +1,93 @@
+// A 3D scene ('Dimension = 3') asking for what 3D does not have yet (issue
+// 22): friction, a second body, and a 2D point in a 3D scene are rejected
+// with the parameter's name and the rule; the scene without them runs.
+
+#include "error_test.h"
+
+using namespace dealii;
+using namespace error_test;
+
+namespace
+{
+  const std::string scene_3d = R"(
+set Dimension = 3
+subsection Time
+  set End time  = 3e-7
+  set Time step = 1e-7
+end
+subsection Grid
+  set Cell size    = 1e-4
+  set Lower corner = 0, 0, 0
+  set Upper corner = 1.2e-3, 1.2e-3, 1.2e-3
+end
+subsection Physics
+  set Gravity = 0, 0, -9.81
+end
+subsection Bodies
+  set Number of bodies = 1
+  subsection Body 0
+    set Shape  = disk
+    set Center = 6e-4, 6e-4, 6e-4
+    set Radius = 4e-4
+  end
+end
+subsection Walls
+  set Names = floor
+  subsection floor
+    set Point  = 0, 0, 1e-4
+    set Normal = 0, 0, 1
+    set Friction coefficient = 0
+  end
+end
+subsection Output
+  set Directory = out
+  set Interval  = 0
+  set Progress  = false
+  set Timer summary = false
+end
+)";
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  mpmcd_tests::Log                         log;
+
+  deallog << "wall friction in 3D" << std::endl;
+  make_marked_directory("out");
+  write_file("friction.prm",
+             replace(scene_3d,
+                     "set Friction coefficient = 0",
+                     "set Friction coefficient = 0.5"));
+  check_failure(run("friction.prm"),
+                {"Walls/floor/Friction coefficient", "2D only"});
+  mpmcd_tests::check("output directory untouched",
+                     marked_directory_intact("out"));
+
+  deallog << "two bodies in 3D" << std::endl;
+  write_file("two.prm",
+             replace(replace(scene_3d,
+                             "set Number of bodies = 1",
+                             "set Number of bodies = 2"),
+                     "  end\nend\nsubsection Walls",
+                     "  end\n  subsection Body 1\n    set Center = 6e-4, 6e-4, "
+                     "1.1e-3\n    set Radius = 1e-4\n  end\nend\nsubsection "
+                     "Walls"));
+  check_failure(run("two.prm"), {"Bodies/Number of bodies", "2D only"});
+
+  deallog << "a 2D point in a 3D scene" << std::endl;
+  write_file("point.prm",
+             replace(scene_3d,
+                     "set Center = 6e-4, 6e-4, 6e-4",
+                     "set Center = 6e-4, 6e-4"));
+  check_failure(run("point.prm"), {"point.prm", "Center"});
+
+  deallog << "the 3D scene itself" << std::endl;
+  std::filesystem::remove_all("out");
+  write_file("ok.prm", scene_3d);
+  const Result ok = run("ok.prm");
+  mpmcd_tests::check("exit status 0, no error",
+                     ok.status == 0 &&
+                       ok.err.find("error") == std::string::npos);
+}
