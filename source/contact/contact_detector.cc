@@ -3,6 +3,7 @@
 #include <mpmcd/geometry/contact_frame.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -534,20 +535,25 @@ namespace mpmcd
           // tangent.
           if (parameters.contact.gap_patch > 0)
             {
-              const Tensor<1, dim> tangent = ContactFrame<dim>::tangent(n);
-              for (unsigned int k = 1; k <= n_side; ++k)
-                for (const double side : {-1., 1.})
-                  {
-                    const Point<dim> y = x + side * k *
-                                               parameters.contact.gap_patch /
-                                               n_side * h * tangent;
-                    const double s_a =
-                      search[a].nearest_crossing(y, n, near_a, sure);
-                    const double s_b =
-                      search[b].nearest_crossing(y, n, near_b, sure);
-                    if (std::isfinite(s_a) && std::isfinite(s_b))
-                      gap = std::min(gap, s_a - s_b);
-                  }
+              // 2D: along the tangent; 3D: along both tangents (a cross).
+              std::array<Tensor<1, dim>, dim - 1> tangents;
+              tangents[0] = ContactFrame<dim>::tangent(n);
+              if constexpr (dim == 3)
+                tangents[1] = cross_product_3d(n, tangents[0]);
+              for (const Tensor<1, dim> &tangent : tangents)
+                for (unsigned int k = 1; k <= n_side; ++k)
+                  for (const double side : {-1., 1.})
+                    {
+                      const Point<dim> y = x + side * k *
+                                                 parameters.contact.gap_patch /
+                                                 n_side * h * tangent;
+                      const double s_a =
+                        search[a].nearest_crossing(y, n, near_a, sure);
+                      const double s_b =
+                        search[b].nearest_crossing(y, n, near_b, sure);
+                      if (std::isfinite(s_a) && std::isfinite(s_b))
+                        gap = std::min(gap, s_a - s_b);
+                    }
             }
           if (!std::isfinite(gap) ||
               gap > parameters.contact.activation_distance * h)

@@ -283,10 +283,6 @@ namespace mpmcd
             "Parameter 'Walls/" + wall.name +
               "/Friction coefficient': friction is implemented in 2D only; with "
               "'Dimension' = 3 set it to 0.");
-        require(bodies.size() == 1,
-                "Parameter 'Bodies/Number of bodies': contact between bodies "
-                "is implemented in 2D only; with 'Dimension' = 3 give one "
-                "body.");
         require(contact.wall_contacts == WallContacts::grid_lines &&
                   contact.wall_points_per_cell == 1,
                 "Parameter 'Contact/Wall contacts': with 'Dimension' = 3 "

@@ -1,5 +1,5 @@
 // A 3D scene ('Dimension = 3') asking for what 3D does not have yet (issue
-// 22): friction, a second body, and a 2D point in a 3D scene are rejected
+// 22): friction, a rigid body, and a 2D point in a 3D scene are rejected
 // with the parameter's name and the rule; the scene without them runs.
 
 #include "error_test.h"
@@ -65,16 +65,12 @@ main(int argc, char **argv)
   mpmcd_tests::check("output directory untouched",
                      marked_directory_intact("out"));
 
-  deallog << "two bodies in 3D" << std::endl;
-  write_file("two.prm",
-             replace(replace(scene_3d,
-                             "set Number of bodies = 1",
-                             "set Number of bodies = 2"),
-                     "  end\nend\nsubsection Walls",
-                     "  end\n  subsection Body 1\n    set Center = 6e-4, 6e-4, "
-                     "1.1e-3\n    set Radius = 1e-4\n  end\nend\nsubsection "
-                     "Walls"));
-  check_failure(run("two.prm"), {"Bodies/Number of bodies", "2D only"});
+  deallog << "a rigid body in 3D" << std::endl;
+  write_file("rigid.prm",
+             replace(scene_3d,
+                     "set Radius = 4e-4",
+                     "set Radius = 4e-4\n    set Rigid  = true"));
+  check_failure(run("rigid.prm"), {"Body 0", "rigid", "2D only"});
 
   deallog << "a 2D point in a 3D scene" << std::endl;
   write_file("point.prm",
