@@ -1,13 +1,11 @@
 // Two linear elastic balls colliding in 3D without friction, head-on and
 // obliquely (the centres offset by 0.4 R across the line of motion), h =
-// R/5, dt = 2 us, 150 steps ('Grid/Minimum node volume' = 0.01: with every
-// node the head-on run fails after the balls separate, at step 106, when a
-// sliver node of a ball moves four cells in a Newton iteration; doc/design.md,
-// "Three dimensions"). Over every step: the total momentum is conserved to
-// round-off (1e-12 of m v0), the energy never exceeds its start, and no
-// surface marker of one ball lies inside the other by more than 0.05 h
-// (along the line to the other ball's centre of mass). After the collision
-// the balls have separated with equal and opposite momenta and rebound.
+// R/5, dt = 2 us, 150 steps, every node kept. Over every step: the total
+// momentum is conserved to round-off (1e-12 of m v0), the energy never exceeds
+// its start, and no surface marker of one ball lies inside the other by more
+// than 0.05 h (along the line to the other ball's centre of mass). After the
+// collision the balls have separated with equal and opposite momenta and
+// rebound.
 
 #include <mpmcd/simulator.h>
 
@@ -41,7 +39,6 @@ subsection Grid
   set Cell size    = 1e-4
   set Lower corner = 0, 0, 0
   set Upper corner = 2.4e-3, 1.6e-3, 1.2e-3
-  set Minimum node volume = 0.01
 end
 subsection Contact
   set Tolerance            = 1e-8
