@@ -59,4 +59,10 @@ namespace mpmcd
     dealii::internal::VectorImplementation::minimum_parallel_grain_size = 1u
                                                                           << 29;
   }
+  std::mutex &
+  blas_mutex()
+  {
+    static std::mutex mutex;
+    return mutex;
+  }
 } // namespace mpmcd

@@ -54,7 +54,10 @@ namespace mpmcd
     else if (field.cholmod)
       field.cholmod->vmult(x, f);
     else if (field.direct)
-      field.direct->vmult(x, f);
+      {
+        const std::lock_guard<std::mutex> lock(blas_mutex());
+        field.direct->vmult(x, f);
+      }
     else
       {
         ReductionControl control(

@@ -312,6 +312,7 @@ namespace mpmcd
             if (!field.band && !field.cholmod)
               {
                 field.direct = std::make_unique<SparseDirectUMFPACK>();
+                const std::lock_guard<std::mutex> lock(blas_mutex());
                 field.direct->initialize(*field.matrix);
               }
           }

@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/time_integration/band_cholesky.h>
 
 #include <deal.II/base/exceptions.h>
@@ -75,7 +76,10 @@ namespace mpmcd
         const int n = n_rows, k = kd, ld = ldab;
         int       info = 0;
         if (n > 0)
-          dpbtrf_("L", &n, &k, band.data(), &ld, &info);
+          {
+            const std::lock_guard<std::mutex> lock(blas_mutex());
+            dpbtrf_("L", &n, &k, band.data(), &ld, &info);
+          }
         // info > 0 for a matrix that is not positive definite; a NaN may
         // pass through with info = 0, but not through the pivots' check.
         positive_definite = info == 0;

@@ -1,3 +1,4 @@
+#include <mpmcd/base/utilities.h>
 #include <mpmcd/time_integration/sparse_cholesky.h>
 
 #include <deal.II/base/exceptions.h>
@@ -98,11 +99,15 @@ namespace mpmcd
       }
     start[n] = k;
 
-    data->factor           = cholmod_analyze(A, c);
-    data->n_factor_entries = c->lnz;
-    const bool factorised  = data->factor != nullptr &&
-                            cholmod_factorize(A, data->factor, c) &&
-                            c->status == CHOLMOD_OK;
+    bool factorised = false;
+    {
+      const std::lock_guard<std::mutex> lock(blas_mutex());
+      data->factor           = cholmod_analyze(A, c);
+      data->n_factor_entries = c->lnz;
+      factorised             = data->factor != nullptr &&
+                   cholmod_factorize(A, data->factor, c) &&
+                   c->status == CHOLMOD_OK;
+    }
     cholmod_free_sparse(&A, c);
     if (!factorised)
       {
@@ -122,6 +127,7 @@ namespace mpmcd
   {
     Assert(data->factor != nullptr, ExcNotInitialized());
     std::copy(f.begin(), f.end(), static_cast<double *>(data->rhs->x));
+    const std::lock_guard<std::mutex> lock(blas_mutex());
     for (unsigned int k = 0; k < systems.size(); ++k)
       {
         // The result of one system is the right-hand side of the next.

@@ -5,6 +5,7 @@
 #include <deal.II/base/parallel.h>
 
 #include <exception>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,18 @@ namespace mpmcd
    */
   void
   make_vector_operations_serial();
+
+  /**
+   * The lock that every call into BLAS and LAPACK (through CHOLMOD, UMFPACK
+   * or LAPACK's dpbtrf) holds: Debian's serial OpenBLAS (0.3.21, which
+   * scripts/setup installs) is not safe for calls from two threads at once.
+   * Two 3D bodies factorised by CHOLMOD on two threads gave different bits
+   * from run to run, and once a failed step, and the same on one thread
+   * with the reference BLAS (2026-12-21). With it the bodies' factorisations
+   * that use BLAS run one at a time; the rest of their work stays parallel.
+   */
+  std::mutex &
+  blas_mutex();
 
   /**
    * Call @p f(i) for every i in [0, n), on deal.II's threads (TBB tasks, at
