@@ -162,7 +162,7 @@ namespace mpmcd
     get_newton_monitor() const;
 
     /** The contact problem of the last Newton iteration (for tests). */
-    const ContactProblem &
+    const ContactProblem<dim> &
     get_contact_problem() const;
 
     /**

@@ -237,8 +237,8 @@ namespace mpmcd
 
   template <int dim>
   void
-  BodySystem<dim>::add_rigid_impact_compliance(const ContactSet<dim> &contacts,
-                                               ContactCompliance     &W) const
+  BodySystem<dim>::add_rigid_impact_compliance(const ContactSet<dim>  &contacts,
+                                               ContactCompliance<dim> &W) const
   {
     // Per rigid body, its contacts with their sign (+1 on side a) and arm.
     std::vector<std::vector<std::tuple<unsigned int, double, Tensor<1, dim>>>>
@@ -266,17 +266,15 @@ namespace mpmcd
                      I = bodies[b].rigid_state.inertia;
         for (const auto &[c, s, r] : on_body[b])
           for (const auto &[c2, s2, r2] : on_body[b])
-            for (unsigned int i = 0; i < 2; ++i)
-              for (unsigned int i2 = 0; i2 < 2; ++i2)
+            for (unsigned int i = 0; i < dim; ++i)
+              for (unsigned int i2 = 0; i2 < dim; ++i2)
                 {
-                  if ((i == 1 && contacts[c].friction == 0) ||
-                      (i2 == 1 && contacts[c2].friction == 0))
+                  if ((i > 0 && contacts[c].friction == 0) ||
+                      (i2 > 0 && contacts[c2].friction == 0))
                     continue;
-                  const Tensor<1, dim> &d =
-                    i == 0 ? contacts[c].normal : contacts[c].tangent;
-                  const Tensor<1, dim> &d2 =
-                    i2 == 0 ? contacts[c2].normal : contacts[c2].tangent;
-                  W(2 * c + i, 2 * c2 + i2) +=
+                  const Tensor<1, dim> &d  = contacts[c].direction(i);
+                  const Tensor<1, dim> &d2 = contacts[c2].direction(i2);
+                  W(dim * c + i, dim * c2 + i2) +=
                     s * s2 * ((d * d2) / m + cross(r, d) * cross(r2, d2) / I);
                 }
       }

@@ -370,8 +370,8 @@ namespace mpmcd
 
   template <int dim>
   void
-  BodySystem<dim>::add_impact_compliance(const ContactSet<dim> &contacts,
-                                         ContactCompliance     &W) const
+  BodySystem<dim>::add_impact_compliance(const ContactSet<dim>  &contacts,
+                                         ContactCompliance<dim> &W) const
   {
     // The instantaneous compliance W = H M^-1 H^T of the lumped masses: the
     // contacts couple where they share a node of a body. The sides of the
@@ -398,7 +398,7 @@ namespace mpmcd
                        return a.body < b.body ||
                               (a.body == b.body && a.node < b.node);
                      });
-    std::vector<ContactCompliance::Term> terms;
+    std::vector<typename ContactCompliance<dim>::Term> terms;
     for (auto first = sides.begin(); first != sides.end();)
       {
         auto last = first;
@@ -409,16 +409,16 @@ namespace mpmcd
         if (m > 0)
           for (auto s = first; s != last; ++s)
             for (auto s2 = first; s2 != last; ++s2)
-              for (unsigned int r = 0; r < 2; ++r)
-                for (unsigned int r2 = 0; r2 < 2; ++r2)
+              for (unsigned int r = 0; r < dim; ++r)
+                for (unsigned int r2 = 0; r2 < dim; ++r2)
                   {
                     const unsigned int c = s->contact, c2 = s2->contact;
-                    if ((r == 1 && contacts[c].friction == 0) ||
-                        (r2 == 1 && contacts[c2].friction == 0))
+                    if ((r > 0 && contacts[c].friction == 0) ||
+                        (r2 > 0 && contacts[c2].friction == 0))
                       continue;
                     terms.push_back({c2,
                                      c,
-                                     2 * r + r2,
+                                     dim * r + r2,
                                      s->weight * s2->weight *
                                        (contacts[c].direction(r) *
                                         contacts[c2].direction(r2)) /

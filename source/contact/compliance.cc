@@ -27,7 +27,7 @@ namespace mpmcd
     if (all)
       assemble_all(bodies, contacts, dt);
     else
-      contacts.problem().compliance.reinit(2 * n, 2 * n);
+      contacts.problem().compliance.reinit(dim * n, dim * n);
     contacts.in_compliance.assign(n, all);
   }
 
@@ -41,7 +41,7 @@ namespace mpmcd
   {
     const unsigned int n  = contacts.n_contacts();
     const unsigned int nb = bodies.n_bodies();
-    contacts.problem().compliance.reinit(2 * n, 2 * n);
+    contacts.problem().compliance.reinit(dim * n, dim * n);
 
     // Which contacts touch each body.
     std::vector<std::vector<unsigned int>> touching(nb);
@@ -53,7 +53,7 @@ namespace mpmcd
       }
 
     // Per body, the directions (c, r) it needs: the normal of every
-    // contact, the tangent of the frictional ones (with mu = 0 the
+    // contact, the tangents of the frictional ones (with mu = 0 the
     // tangential rows and columns stay zero: no friction work). Each body's
     // block of G is computed by its owner rank; the values travel in one
     // exchange, in the order in which every rank adds them to G.
@@ -68,7 +68,8 @@ namespace mpmcd
           {
             directions[b].emplace_back(c, 0);
             if (contacts[c].friction != 0)
-              directions[b].emplace_back(c, 1);
+              for (unsigned int r = 1; r < dim; ++r)
+                directions[b].emplace_back(c, r);
           }
         n_values += directions[b].size() * directions[b].size();
       }
@@ -141,12 +142,12 @@ namespace mpmcd
       }
 
     // Per body, the rows: the directions of every contact on it (the normal,
-    // and the tangent of a frictional one), and the new columns among them.
+    // and the tangents of a frictional one), and the new columns among them.
     using Direction = std::pair<unsigned int, unsigned int>;
     std::vector<std::vector<Direction>> rows(nb), columns(nb);
     const auto add_directions = [&](const unsigned int b,
                                     const unsigned int c) {
-      for (unsigned int r = 0; r < (contacts[c].friction != 0 ? 2u : 1u); ++r)
+      for (unsigned int r = 0; r < (contacts[c].friction != 0 ? dim : 1u); ++r)
         {
           rows[b].emplace_back(c, r);
           if (is_new[c])
@@ -210,13 +211,13 @@ namespace mpmcd
                               parameters.contact.max_sweeps);
       }
 
-    const unsigned int        n       = contacts.n_contacts();
-    const ContactProblem     &problem = contacts.problem();
-    std::vector<unsigned int> needed;
+    const unsigned int         n       = contacts.n_contacts();
+    const ContactProblem<dim> &problem = contacts.problem();
+    std::vector<unsigned int>  needed;
     for (unsigned int c = 0; c < n; ++c)
       if (!contacts.in_compliance[c] &&
-          (contacts.forces()[2 * c] > 0 ||
-           problem.free_velocity[2 * c] < problem.lower_bound[c]))
+          (contacts.forces()[dim * c] > 0 ||
+           problem.free_velocity[dim * c] < problem.lower_bound[c]))
         needed.push_back(c);
 
     ContactSolverResult total;

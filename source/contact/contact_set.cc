@@ -24,6 +24,8 @@ namespace mpmcd
     location = x;
     normal   = n;
     tangent  = ContactFrame<dim>::tangent(n);
+    if constexpr (dim == 3)
+      second_tangent = cross_product_3d(n, tangent);
     gap      = g;
     friction = mu;
     key      = k;
@@ -35,7 +37,8 @@ namespace mpmcd
   const Tensor<1, dim> &
   ContactPoint<dim>::direction(const unsigned int r) const
   {
-    return r == 0 ? normal : tangent;
+    AssertIndexRange(r, dim);
+    return r == 0 ? normal : (r == 1 ? tangent : second_tangent);
   }
 
 
@@ -125,7 +128,7 @@ namespace mpmcd
   ContactSet<dim>::relative_velocities(const std::vector<Vector<double>> &v,
                                        const Walls<dim> &walls) const
   {
-    Vector<double> result(2 * contacts.size());
+    Vector<double> result(dim * contacts.size());
     for (unsigned int c = 0; c < contacts.size(); ++c)
       {
         const ContactPoint<dim> &contact = contacts[c];
@@ -141,8 +144,8 @@ namespace mpmcd
           }
         else
           rel -= walls.state(contact.wall).velocity;
-        result[2 * c]     = rel * contact.normal;
-        result[2 * c + 1] = rel * contact.tangent;
+        for (unsigned int r = 0; r < dim; ++r)
+          result[dim * c + r] = rel * contact.direction(r);
       }
     return result;
   }
@@ -162,14 +165,29 @@ namespace mpmcd
     for (const unsigned int c : by_body[b])
       {
         const ContactPoint<dim> &contact = contacts[c];
-        const Tensor<1, dim>     f =
-          forces[2 * c] * contact.normal + forces[2 * c + 1] * contact.tangent;
-        const bool  on_a  = contact.body_a == b;
+        const Tensor<1, dim>     f       = force_vector(c, forces);
+        const bool               on_a    = contact.body_a == b;
         const auto &nodes = on_a ? contact.nodes_a : contact.nodes_b;
         for (const auto &[k, w] : nodes)
           for (unsigned int d = 0; d < dim; ++d)
             nodal[k * dim + d] += (on_a ? w : -w) * f[d];
       }
+  }
+
+
+
+  template <int dim>
+  Tensor<1, dim>
+  ContactSet<dim>::force_vector(const unsigned int    c,
+                                const Vector<double> &forces) const
+  {
+    AssertIndexRange(dim * c + dim - 1, forces.size());
+    const ContactPoint<dim> &contact = contacts[c];
+    Tensor<1, dim>           f       = forces[dim * c] * contact.normal;
+    f += forces[dim * c + 1] * contact.tangent;
+    if constexpr (dim == 3)
+      f += forces[dim * c + 2] * contact.second_tangent;
+    return f;
   }
 
 
@@ -217,7 +235,7 @@ namespace mpmcd
         else if (parameters.contact.gap_rule == GapRule::full)
           bound = -g / dt;
         else
-          bound = -2 * g / dt - v_start[2 * c];
+          bound = -2 * g / dt - v_start[dim * c];
         contact_problem.lower_bound[c] = bound;
         contact_problem.friction[c]    = contacts[c].friction;
       }
@@ -226,7 +244,7 @@ namespace mpmcd
 
 
   template <int dim>
-  const ContactProblem &
+  const ContactProblem<dim> &
   ContactSet<dim>::problem() const
   {
     return contact_problem;
@@ -235,7 +253,7 @@ namespace mpmcd
 
 
   template <int dim>
-  ContactProblem &
+  ContactProblem<dim> &
   ContactSet<dim>::problem()
   {
     return contact_problem;
@@ -247,15 +265,13 @@ namespace mpmcd
   void
   ContactSet<dim>::warm_start()
   {
-    contact_forces.reinit(2 * contacts.size());
+    contact_forces.reinit(dim * contacts.size());
     for (unsigned int c = 0; c < contacts.size(); ++c)
       {
         const auto it = previous_forces.find(contacts[c].key);
         if (it != previous_forces.end())
-          {
-            contact_forces[2 * c]     = it->second.first;
-            contact_forces[2 * c + 1] = it->second.second;
-          }
+          for (unsigned int r = 0; r < dim; ++r)
+            contact_forces[dim * c + r] = it->second[r];
       }
   }
 
@@ -267,9 +283,12 @@ namespace mpmcd
   {
     previous_forces.clear();
     for (unsigned int c = 0; c < contacts.size(); ++c)
-      if (contact_forces[2 * c] > 0)
-        previous_forces[contacts[c].key] = {contact_forces[2 * c],
-                                            contact_forces[2 * c + 1]};
+      if (contact_forces[dim * c] > 0)
+        {
+          std::array<double, dim> &f = previous_forces[contacts[c].key];
+          for (unsigned int r = 0; r < dim; ++r)
+            f[r] = contact_forces[dim * c + r];
+        }
   }
 
 

@@ -15,7 +15,7 @@ namespace mpmcd
   {
     const unsigned int nb = bodies.n_bodies();
     const unsigned int n  = contacts.n_contacts();
-    contacts.impulses().reinit(2 * n);
+    contacts.impulses().reinit(dim * n);
     if (parameters.contact.gap_rule != GapRule::inelastic)
       return;
 
@@ -26,7 +26,7 @@ namespace mpmcd
     for (unsigned int b = 0; b < nb; ++b)
       v[b] = bodies.body(b).field.velocity;
     const Vector<double> v_start = contacts.relative_velocities(v, walls);
-    ContactProblem       impact;
+    ContactProblem<dim>  impact;
     impact.lower_bound.resize(n);
     impact.friction.resize(n);
     bool any = false;
@@ -34,12 +34,12 @@ namespace mpmcd
       {
         impact.lower_bound[c] = -2 * std::max(contacts[c].gap, 0.) / dt;
         impact.friction[c]    = contacts[c].friction;
-        any                   = any || v_start[2 * c] < impact.lower_bound[c];
+        any                   = any || v_start[dim * c] < impact.lower_bound[c];
       }
     if (!any)
       return;
 
-    impact.compliance.reinit(2 * n, 2 * n);
+    impact.compliance.reinit(dim * n, dim * n);
     bodies.add_impact_compliance(contacts, impact.compliance);
     impact.free_velocity = v_start;
 

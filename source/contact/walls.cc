@@ -57,20 +57,24 @@ namespace mpmcd
     Tensor<1, dim>        force;
     const Vector<double> &contact_forces   = contacts.forces();
     const Vector<double> &contact_impulses = contacts.impulses();
-    if (contact_forces.size() != 2 * contacts.n_contacts())
+    if (contact_forces.size() != dim * contacts.n_contacts())
       return force;
     const bool with_impulses = contact_impulses.size() == contact_forces.size();
     for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
       if (contacts[c].wall == w)
         {
           // The step's force and the mean force of its start impulse.
-          double fn = contact_forces[2 * c], ft = contact_forces[2 * c + 1];
-          if (with_impulses)
+          double f[dim];
+          for (unsigned int r = 0; r < dim; ++r)
             {
-              fn += contact_impulses[2 * c] / dt;
-              ft += contact_impulses[2 * c + 1] / dt;
+              f[r] = contact_forces[dim * c + r];
+              if (with_impulses)
+                f[r] += contact_impulses[dim * c + r] / dt;
             }
-          force -= fn * contacts[c].normal + ft * contacts[c].tangent;
+          Tensor<1, dim> f_c = f[0] * contacts[c].normal;
+          for (unsigned int r = 1; r < dim; ++r)
+            f_c += f[r] * contacts[c].direction(r);
+          force -= f_c;
         }
     return force;
   }

@@ -97,7 +97,7 @@ namespace mpmcd
         // Per node, the status of the contacts that act on it: -1 none, 0 open,
         // 1 sticking, 2 sliding (the highest of several).
         const bool have_status =
-          contacts.forces().size() == 2 * contacts.n_contacts() &&
+          contacts.forces().size() == dim * contacts.n_contacts() &&
           contacts.problem().n_contacts() == contacts.n_contacts();
         std::vector<std::vector<double>> node_status(bodies.n_bodies());
         for (unsigned int b = 0; b < bodies.n_bodies(); ++b)
@@ -169,15 +169,19 @@ namespace mpmcd
                                {"gap", 1},
                                {"status", 1}});
         const bool have_forces =
-          contacts.forces().size() == 2 * contacts.n_contacts() &&
+          contacts.forces().size() == dim * contacts.n_contacts() &&
           contacts.problem().n_contacts() == contacts.n_contacts();
         if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
           for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
             {
               const ContactPoint<dim> &contact = contacts[c];
-              const double fn = have_forces ? contacts.forces()[2 * c] : 0.;
-              const double ft = have_forces ? contacts.forces()[2 * c + 1] : 0.;
-              const auto   id = [](const unsigned int i) {
+              const double fn = have_forces ? contacts.forces()[dim * c] : 0.;
+              // In 3D the magnitude of the tangential force.
+              double ft = have_forces ? contacts.forces()[dim * c + 1] : 0.;
+              if constexpr (dim == 3)
+                if (have_forces)
+                  ft = std::hypot(ft, contacts.forces()[dim * c + 2]);
+              const auto id = [](const unsigned int i) {
                 return i == numbers::invalid_unsigned_int ? -1. : double(i);
               };
               std::vector<double> data = {id(contact.body_a),
@@ -186,7 +190,8 @@ namespace mpmcd
               for (unsigned int d = 0; d < dim; ++d)
                 data.push_back(contact.normal[d]);
               const Tensor<1, dim> f =
-                fn * contact.normal + ft * contact.tangent;
+                have_forces ? contacts.force_vector(c, contacts.forces()) :
+                              Tensor<1, dim>();
               for (unsigned int d = 0; d < dim; ++d)
                 data.push_back(f[d]);
               data.push_back(fn);

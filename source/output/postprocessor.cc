@@ -269,7 +269,7 @@ namespace mpmcd
       n_dofs += bodies.body(b).field.dofs.n_dofs();
     std::array<unsigned int, 3> n_status = {{0, 0, 0}};
     const bool                  have_forces =
-      contacts.forces().size() == 2 * contacts.n_contacts() &&
+      contacts.forces().size() == dim * contacts.n_contacts() &&
       contacts.problem().n_contacts() == contacts.n_contacts();
     for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
       ++n_status[have_forces ? static_cast<unsigned int>(contact_status(
@@ -548,16 +548,16 @@ namespace mpmcd
   {
     std::vector<std::vector<unsigned int>> touching(bodies.n_bodies());
     const bool                             have_forces =
-      contacts.forces().size() == 2 * contacts.n_contacts();
+      contacts.forces().size() == dim * contacts.n_contacts();
     const bool have_impulses =
-      contacts.impulses().size() == 2 * contacts.n_contacts();
+      contacts.impulses().size() == dim * contacts.n_contacts();
     for (unsigned int c = 0; c < contacts.n_contacts(); ++c)
       {
         const ContactPoint<dim> &contact = contacts[c];
         if (contact.body_b == numbers::invalid_unsigned_int)
           continue;
-        const bool closed = (have_forces && contacts.forces()[2 * c] > 0) ||
-                            (have_impulses && contacts.impulses()[2 * c] > 0);
+        const bool closed = (have_forces && contacts.forces()[dim * c] > 0) ||
+                            (have_impulses && contacts.impulses()[dim * c] > 0);
         if (!closed)
           continue;
         touching[contact.body_a].push_back(contact.body_b);

@@ -273,21 +273,12 @@ namespace mpmcd
     if (dim == 3)
       {
         // What 3D does not have yet (issue 22).
-        require(
-          contact.body_friction == 0,
-          "Parameter 'Contact/Friction coefficient': friction is implemented in 2D "
-          "only; with 'Dimension' = 3 set it to 0.");
-        for (const auto &wall : walls)
-          require(
-            wall.friction == 0,
-            "Parameter 'Walls/" + wall.name +
-              "/Friction coefficient': friction is implemented in 2D only; with "
-              "'Dimension' = 3 set it to 0.");
-        require(contact.wall_contacts == WallContacts::grid_lines &&
-                  contact.wall_points_per_cell == 1,
+        require(contact.wall_contacts == WallContacts::outline ||
+                  (contact.wall_contacts == WallContacts::grid_lines &&
+                   contact.wall_points_per_cell == 1),
                 "Parameter 'Contact/Wall contacts': with 'Dimension' = 3 "
-                "only 'grid lines' with 'Wall points per cell' = 1 is "
-                "implemented.");
+                "only 'outline', and 'grid lines' with 'Wall points per "
+                "cell' = 1, are implemented.");
         for (unsigned int b = 0; b < bodies.size(); ++b)
           require(!bodies[b].rigid,
                   body_name(b) +

@@ -383,7 +383,7 @@ namespace mpmcd
 
 
   template <int dim>
-  const ContactProblem &
+  const ContactProblem<dim> &
   Simulator<dim>::get_contact_problem() const
   {
     return contacts.problem();

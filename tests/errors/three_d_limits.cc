@@ -1,6 +1,7 @@
 // A 3D scene ('Dimension = 3') asking for what 3D does not have yet (issue
-// 22): friction, a rigid body, and a 2D point in a 3D scene are rejected
-// with the parameter's name and the rule; the scene without them runs.
+// 22): the wall-contact rule 'lines and outline', a rigid body, and a 2D
+// point in a 3D scene are rejected with the parameter's name and the rule;
+// the scene without them (with friction at the wall) runs.
 
 #include "error_test.h"
 
@@ -36,7 +37,7 @@ subsection Walls
   subsection floor
     set Point  = 0, 0, 1e-4
     set Normal = 0, 0, 1
-    set Friction coefficient = 0
+    set Friction coefficient = 0.5
   end
 end
 subsection Output
@@ -54,14 +55,15 @@ main(int argc, char **argv)
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                         log;
 
-  deallog << "wall friction in 3D" << std::endl;
+  deallog << "wall contacts on lines and outline in 3D" << std::endl;
   make_marked_directory("out");
-  write_file("friction.prm",
+  write_file("outline.prm",
              replace(scene_3d,
-                     "set Friction coefficient = 0",
-                     "set Friction coefficient = 0.5"));
-  check_failure(run("friction.prm"),
-                {"Walls/floor/Friction coefficient", "2D only"});
+                     "subsection Output",
+                     "subsection Contact\n  set Wall contacts = lines and "
+                     "outline\nend\n"
+                     "subsection Output"));
+  check_failure(run("outline.prm"), {"Contact/Wall contacts", "grid lines"});
   mpmcd_tests::check("output directory untouched",
                      marked_directory_intact("out"));
 

@@ -231,7 +231,7 @@ namespace
 
 
   // A random problem with n contacts: G = A A^T + 0.05 I.
-  mpmcd::ContactProblem
+  mpmcd::ContactProblem<2>
   random_problem(const unsigned int n, std::mt19937 &rng, const double mu_max)
   {
     std::uniform_real_distribution<double> u(-1, 1);
@@ -239,8 +239,8 @@ namespace
     for (unsigned int i = 0; i < 2 * n; ++i)
       for (unsigned int j = 0; j < 2 * n; ++j)
         A(i, j) = u(rng) / std::sqrt(2. * n);
-    mpmcd::ContactProblem p;
-    FullMatrix<double>    G(2 * n, 2 * n);
+    mpmcd::ContactProblem<2> p;
+    FullMatrix<double>       G(2 * n, 2 * n);
     A.mTmult(G, A);
     for (unsigned int i = 0; i < 2 * n; ++i)
       G(i, i) += 0.05;
@@ -262,10 +262,10 @@ namespace
   // Largest violation of Signorini and Coulomb over all contacts, and the
   // number of contacts in each state.
   bool
-  all_admissible(const mpmcd::ContactProblem &p,
-                 const Vector<double>        &f,
-                 const double                 tolerance,
-                 std::array<unsigned int, 3> &states)
+  all_admissible(const mpmcd::ContactProblem<2> &p,
+                 const Vector<double>           &f,
+                 const double                    tolerance,
+                 std::array<unsigned int, 3>    &states)
   {
     Vector<double> v(p.free_velocity);
     p.compliance.vmult_add(v, f);
@@ -303,9 +303,9 @@ namespace
     unsigned int active_total = 0;
     for (unsigned int trial = 0; trial < 20; ++trial)
       {
-        const unsigned int    n = 6;
-        mpmcd::ContactProblem p = random_problem(n, rng, 0);
-        Vector<double>        f(2 * n);
+        const unsigned int       n = 6;
+        mpmcd::ContactProblem<2> p = random_problem(n, rng, 0);
+        Vector<double>           f(2 * n);
         const auto result = mpmcd::solve_contacts(p, f, 1e-13, 100000);
 
         // The unique solution of the LCP: the active set whose normal
@@ -382,9 +382,9 @@ namespace
                  nearby_cold_sweeps = 0;
     for (unsigned int trial = 0; trial < 20; ++trial)
       {
-        const unsigned int    n = 8;
-        mpmcd::ContactProblem p = random_problem(n, rng, 0.6);
-        Vector<double>        f(2 * n);
+        const unsigned int       n = 8;
+        mpmcd::ContactProblem<2> p = random_problem(n, rng, 0.6);
+        Vector<double>           f(2 * n);
         const auto result = mpmcd::solve_contacts(p, f, 1e-13, 100000);
         std::array<unsigned int, 3> states;
         all_ok =
@@ -405,7 +405,7 @@ namespace
         // A nearby problem (free velocities changed by 1%): the warm start
         // from this solution needs fewer sweeps than a cold start and finds
         // the same forces.
-        mpmcd::ContactProblem                  q = p;
+        mpmcd::ContactProblem<2>               q = p;
         std::uniform_real_distribution<double> u(-1, 1);
         for (unsigned int i = 0; i < 2 * n; ++i)
           q.free_velocity[i] += 0.01 * u(rng);
@@ -444,7 +444,7 @@ namespace
   test_limits(std::mt19937 &rng)
   {
     deallog << "limits" << std::endl;
-    mpmcd::ContactProblem empty;
+    mpmcd::ContactProblem<2> empty;
     empty.compliance.reinit(0, 0);
     empty.free_velocity.reinit(0);
     Vector<double> none(0);
@@ -453,7 +453,7 @@ namespace
                        r0.converged && r0.sweeps == 0);
 
     // Stopped after one sweep of a coupled problem with active contacts.
-    mpmcd::ContactProblem p = random_problem(8, rng, 0.3);
+    mpmcd::ContactProblem<2> p = random_problem(8, rng, 0.3);
     for (unsigned int c = 0; c < 8; ++c)
       p.free_velocity[2 * c] = -1;
     Vector<double> f(16);
@@ -467,8 +467,8 @@ namespace
 
   // Whether two compliances store the same blocks with the same bits.
   bool
-  same_bits(const mpmcd::ContactCompliance &a,
-            const mpmcd::ContactCompliance &b)
+  same_bits(const mpmcd::ContactCompliance<2> &a,
+            const mpmcd::ContactCompliance<2> &b)
   {
     if (a.n() != b.n() || a.n_blocks() != b.n_blocks())
       return false;
@@ -497,10 +497,10 @@ namespace
         bool equal = true;
         for (unsigned int trial = 0; trial < 10; ++trial)
           {
-            const unsigned int    n = 12;
-            mpmcd::ContactProblem p = random_problem(n, rng, mu_max);
-            Vector<double>        f(2 * n);
-            std::vector<double>   v_n;
+            const unsigned int       n = 12;
+            mpmcd::ContactProblem<2> p = random_problem(n, rng, mu_max);
+            Vector<double>           f(2 * n);
+            std::vector<double>      v_n;
             mpmcd::solve_contacts(p, f, 1e-13, 100000, &v_n);
             Vector<double> v(p.free_velocity);
             p.compliance.vmult_add(v, f);
@@ -528,10 +528,10 @@ namespace
 
     // 300 terms, many on the same entries, in random order: add_terms()
     // against operator() += term by term.
-    std::vector<mpmcd::ContactCompliance::Term> terms;
+    std::vector<mpmcd::ContactCompliance<2>::Term> terms;
     for (unsigned int k = 0; k < 300; ++k)
       terms.push_back({contact(rng), contact(rng), slot(rng), u(rng)});
-    mpmcd::ContactCompliance one_by_one, sorted;
+    mpmcd::ContactCompliance<2> one_by_one, sorted;
     one_by_one.reinit(2 * n, 2 * n);
     sorted.reinit(2 * n, 2 * n);
     for (const auto &t : terms)
@@ -543,7 +543,7 @@ namespace
 
     // Blocks of five bodies with shared contacts, added at once (column by
     // column on threads) against one body after another, entry by entry.
-    using Direction = mpmcd::ContactCompliance::Direction;
+    using Direction = mpmcd::ContactCompliance<2>::Direction;
     std::vector<std::vector<Direction>> rows(5), columns(5);
     std::vector<double>                 values;
     for (unsigned int b = 0; b < 5; ++b)
@@ -559,7 +559,7 @@ namespace
         for (std::size_t k = 0; k < rows[b].size() * columns[b].size(); ++k)
           values.push_back(u(rng));
       }
-    mpmcd::ContactCompliance at_once, body_by_body;
+    mpmcd::ContactCompliance<2> at_once, body_by_body;
     at_once.reinit(2 * n, 2 * n);
     body_by_body.reinit(2 * n, 2 * n);
     for (auto *G : {&at_once, &body_by_body})

@@ -207,13 +207,13 @@ namespace
 
   // The problem at the node, with G in full or in the simulator's layout
   // (tangential columns of frictionless contacts left zero).
-  mpmcd::ContactProblem
+  mpmcd::ContactProblem<2>
   make_problem(const Node                  &node,
                const std::array<double, 3> &friction,
                const std::array<double, 3> &bound,
                const bool                   simulator_layout)
   {
-    mpmcd::ContactProblem p;
+    mpmcd::ContactProblem<2> p;
     p.compliance.reinit(6, 6);
     for (unsigned int c = 0; c < 3; ++c)
       for (unsigned int r = 0; r < 2; ++r)
@@ -251,7 +251,7 @@ namespace
 
   // The velocity and force scales of a problem and its solution @p f.
   std::array<double, 2>
-  scales(const mpmcd::ContactProblem &p, const Vector<double> &f)
+  scales(const mpmcd::ContactProblem<2> &p, const Vector<double> &f)
   {
     double v = p.free_velocity.linfty_norm(), g = 0;
     for (const double b : p.lower_bound)
@@ -266,9 +266,9 @@ namespace
   // the problem @p p (whose G must be the full one), relative to the
   // scales to @p tol.
   std::array<bool, 2>
-  admissible(const mpmcd::ContactProblem &p,
-             const Vector<double>        &f,
-             const double                 tol)
+  admissible(const mpmcd::ContactProblem<2> &p,
+             const Vector<double>           &f,
+             const double                    tol)
   {
     Vector<double> v(p.free_velocity);
     p.compliance.vmult_add(v, f);
@@ -297,9 +297,9 @@ namespace
   // v_free + G f, and the kinetic energy with masses C_k^{-1}, whose change
   // is sum_k F_k . u_k + F_k . C_k F_k / 2, does not grow.
   bool
-  momentum_and_energy(const Node                  &node,
-                      const mpmcd::ContactProblem &p,
-                      const Vector<double>        &f)
+  momentum_and_energy(const Node                     &node,
+                      const mpmcd::ContactProblem<2> &p,
+                      const Vector<double>           &f)
   {
     const auto                  s = scales(p, f);
     const auto                  F = body_forces(node, f);
@@ -325,7 +325,7 @@ namespace
   // forces), by enumerating the active sets; @p found counts the sets that
   // give one.
   Vector<double>
-  lcp_solution(const mpmcd::ContactProblem &p, unsigned int &found)
+  lcp_solution(const mpmcd::ContactProblem<2> &p, unsigned int &found)
   {
     Vector<double> exact(6);
     found = 0;
@@ -376,12 +376,12 @@ namespace
 
   // The forces when each pair is solved as if it were the only contact.
   Vector<double>
-  independent_pairs(const mpmcd::ContactProblem &p)
+  independent_pairs(const mpmcd::ContactProblem<2> &p)
   {
     Vector<double> f(6);
     for (unsigned int c = 0; c < 3; ++c)
       {
-        mpmcd::ContactProblem single;
+        mpmcd::ContactProblem<2> single;
         single.compliance.reinit(2, 2);
         single.free_velocity.reinit(2);
         for (unsigned int r = 0; r < 2; ++r)
@@ -431,7 +431,7 @@ namespace
          lcp = true, layout = true;
     for (unsigned int i = 0; i < nodes.size(); ++i)
       {
-        const mpmcd::ContactProblem p =
+        const mpmcd::ContactProblem<2> p =
           make_problem(nodes[i], mu, bound, false);
         Vector<double> f(6);
         const auto     result = mpmcd::solve_contacts(p, f, 1e-12, 10000);
@@ -468,7 +468,7 @@ namespace
           }
         if (some_frictionless)
           {
-            const mpmcd::ContactProblem q =
+            const mpmcd::ContactProblem<2> q =
               make_problem(nodes[i], mu, bound, true);
             Vector<double> g(6);
             const auto     rq = mpmcd::solve_contacts(q, g, 1e-12, 10000);
@@ -498,8 +498,8 @@ namespace
   test_star()
   {
     deallog << "symmetric star, frictionless" << std::endl;
-    const Node                  node = star_node();
-    const mpmcd::ContactProblem p =
+    const Node                     node = star_node();
+    const mpmcd::ContactProblem<2> p =
       make_problem(node, {{0, 0, 0}}, {{0, 0, 0}}, false);
     Vector<double> f(6);
     const auto     result = mpmcd::solve_contacts(p, f, 1e-12, 10000);
@@ -540,7 +540,7 @@ namespace
             << std::endl;
     for (const double mu : {0., 0.3, 1.})
       {
-        const mpmcd::ContactProblem p =
+        const mpmcd::ContactProblem<2> p =
           make_problem(node, {{mu, mu, mu}}, {{0, 0, 0}}, false);
         Vector<double> f(6);
         mpmcd::solve_contacts(p, f, 1e-12, 10000);

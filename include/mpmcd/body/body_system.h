@@ -129,8 +129,8 @@ namespace mpmcd
      * inertia for a rigid one.
      */
     void
-    add_impact_compliance(const ContactSet<dim> &contacts,
-                          ContactCompliance     &W) const;
+    add_impact_compliance(const ContactSet<dim>  &contacts,
+                          ContactCompliance<dim> &W) const;
 
     /**
      * Apply the contact impulses @p impulses (normal, tangential per contact
@@ -529,8 +529,8 @@ namespace mpmcd
 
     /** The rigid part of add_impact_compliance(). */
     void
-    add_rigid_impact_compliance(const ContactSet<dim> &contacts,
-                                ContactCompliance     &W) const;
+    add_rigid_impact_compliance(const ContactSet<dim>  &contacts,
+                                ContactCompliance<dim> &W) const;
 
     /** The rigid part of apply_impulses(). */
     void

@@ -11,6 +11,7 @@
 
 #include <deal.II/lac/vector.h>
 
+#include <array>
 #include <map>
 #include <tuple>
 #include <utility>
@@ -44,8 +45,13 @@ namespace mpmcd
     Point<dim> location;
     /** Unit normal, from b into a. */
     Tensor<1, dim> normal;
-    /** Unit tangent: the normal turned by +90 degrees. */
+    /**
+     * Unit tangent: in 2D the normal turned by +90 degrees, in 3D
+     * ContactFrame<3>::tangent().
+     */
     Tensor<1, dim> tangent;
+    /** The second unit tangent in 3D, normal x tangent (zero in 2D). */
+    Tensor<1, dim> second_tangent;
     /** Geometric gap between the outlines along the normal. */
     double gap = 0;
     /** Coulomb coefficient of the pair. */
@@ -59,8 +65,8 @@ namespace mpmcd
 
     /**
      * Set everything but the nodes: the bodies (or the wall), where, the
-     * frame from the unit normal @p n (2D: the tangent is n turned by +90
-     * degrees), the gap, the friction coefficient and the key.
+     * frame from the unit normal @p n (ContactFrame), the gap, the friction
+     * coefficient and the key.
      */
     void
     set(const unsigned int    a,
@@ -73,7 +79,8 @@ namespace mpmcd
         const Key            &k);
 
     /**
-     * The direction @p r of the frame: 0 the normal, 1 the tangent.
+     * The direction @p r of the frame: 0 the normal, 1 the tangent, 2 (in
+     * 3D) the second tangent.
      */
     const Tensor<1, dim> &
     direction(const unsigned int r) const;
@@ -131,9 +138,9 @@ namespace mpmcd
     /** @{ */
 
     /**
-     * H v: the relative velocities in the contact frames (normal,
-     * tangential per contact) of the nodal velocities @p v (one vector per
-     * body); walls move with their velocity in @p walls.
+     * H v: the relative velocities in the contact frames (normal, then
+     * tangential, dim entries per contact) of the nodal velocities @p v (one
+     * vector per body); walls move with their velocity in @p walls.
      */
     Vector<double>
     relative_velocities(const std::vector<Vector<double>> &v,
@@ -141,13 +148,21 @@ namespace mpmcd
 
     /**
      * H^T f on body @p b: the nodal forces of the contact forces @p forces
-     * (normal, tangential per contact), into @p nodal (of @p n_dofs).
+     * (normal, then tangential, dim entries per contact), into @p nodal (of
+     * @p n_dofs).
      */
     void
     nodal_forces(const unsigned int    b,
                  const unsigned int    n_dofs,
                  const Vector<double> &forces,
                  Vector<double>       &nodal) const;
+
+    /**
+     * The force vector of contact @p c in @p forces (dim entries per
+     * contact, in its frame): f_n n + f_t t (+ f_t2 t2 in 3D).
+     */
+    Tensor<1, dim>
+    force_vector(const unsigned int c, const Vector<double> &forces) const;
 
     /**
      * The sparse structure of H, contact by contact and side by side: calls
@@ -171,7 +186,7 @@ namespace mpmcd
     /**
      * One column of H^T on body @p b (one of the two bodies of contact
      * @p c): the nodal force of a unit force along direction @p r (0 normal,
-     * 1 tangent) of contact @p c.
+     * 1 and in 3D 2 the tangents) of contact @p c.
      */
     SparseNodal
     unit_force(const unsigned int b,
@@ -194,11 +209,11 @@ namespace mpmcd
                const double           dt);
 
     /** The contact problem (compliance, free velocities, bounds). */
-    const ContactProblem &
+    const ContactProblem<dim> &
     problem() const;
 
     /** The contact problem, to assemble and solve. */
-    ContactProblem &
+    ContactProblem<dim> &
     problem();
 
     /** Start the forces from the last step's at the same keys. */
@@ -209,7 +224,7 @@ namespace mpmcd
     void
     keep_for_warm_start();
 
-    /** The contact forces (normal, tangential per contact). */
+    /** The contact forces (dim per contact: normal, tangential). */
     const Vector<double> &
     forces() const;
 
@@ -257,13 +272,13 @@ namespace mpmcd
     void
     index_last();
     /** See problem(). */
-    ContactProblem contact_problem;
+    ContactProblem<dim> contact_problem;
     /** See forces(). */
     Vector<double> contact_forces;
     /** See impulses(). */
     Vector<double> contact_impulses;
     /** The last step's positive forces, by key. */
-    std::map<typename ContactPoint<dim>::Key, std::pair<double, double>>
+    std::map<typename ContactPoint<dim>::Key, std::array<double, dim>>
       previous_forces;
   };
 
@@ -274,25 +289,29 @@ namespace mpmcd
   void
   ContactSet<dim>::serialize(Archive &ar, const unsigned int)
   {
-    // Keyed by (body, body or wall, node).
-    std::vector<std::uint64_t>             keys;
-    std::vector<std::pair<double, double>> values;
+    // Keyed by (body, body or wall, node); dim values per key.
+    std::vector<std::uint64_t> keys;
+    std::vector<double>        values;
     for (const auto &[key, f] : previous_forces)
       {
         keys.push_back(std::get<0>(key));
         keys.push_back(std::get<1>(key));
         keys.push_back(std::get<2>(key));
-        values.push_back(f);
+        values.insert(values.end(), f.begin(), f.end());
       }
     ar &keys &values;
     if (Archive::is_loading::value)
       {
         previous_forces.clear();
-        for (unsigned int i = 0; i < values.size(); ++i)
-          previous_forces[{static_cast<unsigned int>(keys[3 * i]),
-                           static_cast<unsigned int>(keys[3 * i + 1]),
-                           static_cast<NodeIndex>(keys[3 * i + 2])}] =
-            values[i];
+        for (unsigned int i = 0; i < keys.size() / 3; ++i)
+          {
+            std::array<double, dim> &f =
+              previous_forces[{static_cast<unsigned int>(keys[3 * i]),
+                               static_cast<unsigned int>(keys[3 * i + 1]),
+                               static_cast<NodeIndex>(keys[3 * i + 2])}];
+            for (unsigned int r = 0; r < dim; ++r)
+              f[r] = values[dim * i + r];
+          }
       }
   }
 } // namespace mpmcd

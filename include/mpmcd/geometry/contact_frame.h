@@ -13,8 +13,8 @@ namespace mpmcd
   /**
    * The contact frame of a unit normal: the tangent directions along which
    * friction acts. In 2D one tangent, the normal turned by +90 degrees; in
-   * 3D two (an implementation to add: the contact problem then has three
-   * unknowns per contact).
+   * 3D two, tangent() and n x tangent() (ContactPoint::second_tangent): the
+   * contact problem has dim unknowns per contact.
    */
   template <int dim>
   struct ContactFrame
@@ -54,9 +54,8 @@ namespace mpmcd
 
   /**
    * The first tangent of the 3D frame: the unit vector normal to @p n in the
-   * plane of n and the coordinate axis along which n is smallest (the second
-   * tangent would be n x t; friction in 3D is not implemented yet, so only
-   * the normal enters the contact problem).
+   * plane of n and the coordinate axis along which n is smallest; the
+   * second tangent is n x t.
    */
   template <>
   inline Tensor<1, 3>
