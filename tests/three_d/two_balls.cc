@@ -1,11 +1,18 @@
-// Two linear elastic balls colliding in 3D without friction, head-on and
-// obliquely (the centres offset by 0.4 R across the line of motion), h =
-// R/5, dt = 2 us, 150 steps, every node kept. Over every step: the total
-// momentum is conserved to round-off (1e-12 of m v0), the energy never exceeds
-// its start, and no surface marker of one ball lies inside the other by more
-// than 0.05 h (along the line to the other ball's centre of mass). After the
-// collision the balls have separated with equal and opposite momenta and
-// rebound.
+// Two linear elastic balls colliding in 3D, head-on and obliquely (the
+// centres offset by 0.4 R across the line of motion), without friction and
+// with mu = 0.5 (Coulomb's cone), h = R/5, dt = 2 us, 150 steps, every node
+// kept. Over every step: the total momentum is conserved to round-off
+// (1e-12 of m v0), the energy never exceeds its start, and no surface marker
+// of one ball lies inside the other by more than 0.05 h (along the line to
+// the other ball's centre of mass). After the collision the balls have
+// separated with equal and opposite momenta and rebound. With friction the
+// oblique collision slows the balls' motion along the contact's tangent and
+// spins them counterclockwise about z, both the same (they are images of
+// each other under a half turn about z), by (5/2) times the tangential
+// velocity lost over R as for rigid balls (within 25%; measured 12.5%
+// short); head-on, friction has nothing to do. (The frictionless oblique
+// collision already leaves a spin of -0.12 v0 / R: the line of the
+// discrete normal forces misses the centres by about 0.025 R.)
 
 #include <mpmcd/simulator.h>
 
@@ -25,7 +32,12 @@ namespace
   constexpr int dim = 3;
 
   void
-  collide(const std::string &name, const double offset)
+  collide(const std::string &name,
+          const double       offset,
+          const double       mu,
+          double            &vx_after,
+          double            &vy_after,
+          double            &spin)
   {
     deallog << name << std::endl;
     const double      R = 5e-4, h = 1e-4, v0 = 1;
@@ -43,6 +55,9 @@ end
 subsection Contact
   set Tolerance            = 1e-8
   set Max sweeps           = 100000
+  set Friction coefficient = )" +
+                              mpmcd::format_number(mu) +
+                              R"(
 end
 subsection Bodies
   set Number of bodies = 2
@@ -148,6 +163,16 @@ end
     mpmcd_tests::check("  they rebound with opposite momenta",
                        v0x < 0 && v1x > 0 &&
                          std::abs(m0 * v0x + m1 * v1x) < 1e-12 * m0 * v0);
+    vx_after            = s.get("body_0_vx", last);
+    vy_after            = s.get("body_0_vy", last);
+    spin                = s.get("body_0_omega_z", last);
+    const double spin_1 = s.get("body_1_omega_z", last);
+    std::cerr << name << ": omega_z R / v0 " << spin * R / v0 << ' '
+              << spin_1 * R / v0 << std::endl;
+    if (mu > 0 && offset > 0)
+      mpmcd_tests::check("  both balls spin the same way about z (5%)",
+                         std::abs(spin) > 0 &&
+                           std::abs(spin_1 - spin) < 0.05 * std::abs(spin));
   }
 } // namespace
 
@@ -158,6 +183,28 @@ main(int argc, char *argv[])
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                 log;
-  collide("head-on", 0);
-  collide("oblique", 2e-4);
+  double                           vx[4], vy[4], spin[4];
+  collide("head-on", 0, 0, vx[0], vy[0], spin[0]);
+  collide("oblique", 2e-4, 0, vx[1], vy[1], spin[1]);
+  collide("head-on, mu = 0.5", 0, 0.5, vx[2], vy[2], spin[2]);
+  collide("oblique, mu = 0.5", 2e-4, 0.5, vx[3], vy[3], spin[3]);
+  const double R = 5e-4, v0 = 1;
+  mpmcd_tests::check("head-on, friction changes nothing (1e-9 v0)",
+                     std::abs(vy[2] - vy[0]) < 1e-9 * v0 &&
+                       std::abs(spin[2] - spin[0]) * R < 1e-9 * v0);
+  // Ball 0 after the oblique collisions: the change friction made along
+  // the tangent t = (-sin a, cos a) of the contact (sin a = 0.2) and in
+  // its spin.
+  const double sin_a = 0.2, cos_a = std::sqrt(1 - sin_a * sin_a);
+  const double dv_t   = -sin_a * (vx[3] - vx[1]) + cos_a * (vy[3] - vy[1]);
+  const double d_spin = (spin[3] - spin[1]) * R;
+  std::cerr << "oblique: friction's change of v_t " << dv_t << ", of omega R "
+            << d_spin << ", ratio " << d_spin / dv_t << std::endl;
+  mpmcd_tests::check("oblique, friction slows the motion along the tangent "
+                     "and spins the balls counterclockwise",
+                     std::abs(vy[3]) < std::abs(vy[1]) && dv_t > 0 &&
+                       d_spin > 0);
+  mpmcd_tests::check("oblique, spin gained = (5/2) tangential velocity "
+                     "lost / R (25%)",
+                     std::abs(d_spin / dv_t / 2.5 - 1) < 0.25);
 }
