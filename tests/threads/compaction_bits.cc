@@ -4,8 +4,8 @@
 // one thread and with two (MultithreadInfo::set_thread_limit()); every
 // column of every row of the statistics is the same double, with the
 // built-in band Cholesky and with LAPACK's dpbtrf (OpenBLAS, called from
-// both threads at once). The same on two ranks (two threads each). The
-// scene is checked to do the work the threads share: sticking and sliding
+// both threads under the BLAS lock). The same on two ranks (two threads each).
+// The scene is checked to do the work the threads share: sticking and sliding
 // contacts, more than one Newton iteration a step.
 
 #include <deal.II/base/multithread_info.h>
