@@ -91,7 +91,8 @@ namespace mpmcd
     SymmetricTensor<2, dim> strain;
     if constexpr (dim == 2)
       {
-        // The polar decomposition I + G = dR U of the step: the stress
+        // The polar decomposition I + G = dR U of the step (in 2D dR from
+        // its angle): the stress
         // turns with dR, the strain increment is U - I. Exact for any
         // rotation: a body turned along the tangent of its rotation (as the
         // step moves its points) is stretched by U - I ~ (omega dt)^2 / 2
@@ -106,10 +107,20 @@ namespace mpmcd
       }
     else
       {
-        // Hughes-Winget: dR = (I - W/2)^{-1} (I + W/2), strain sym(G).
-        const Tensor<2, dim> W = 0.5 * (G - transpose(G));
-        dR                     = invert(I - 0.5 * W) * (I + 0.5 * W);
-        strain                 = symmetrize(G);
+        // The same in 3D: dR by Higham's iteration dR <- (dR + dR^{-T})/2
+        // from F, which converges quadratically to the rotation of F = dR U
+        // (three or four iterations for a step's F near a rotation).
+        const Tensor<2, dim> F = I + G;
+        dR                     = F;
+        for (unsigned int k = 0; k < 30; ++k)
+          {
+            const Tensor<2, dim> next   = 0.5 * (dR + transpose(invert(dR)));
+            const double         change = (next - dR).norm();
+            dR                          = next;
+            if (change <= 1e-14)
+              break;
+          }
+        strain = symmetrize(transpose(dR) * F) - unit_symmetric_tensor<dim>();
       }
     const Tensor<2, dim> rotated =
       dR * Tensor<2, dim>(state.old_stress) * transpose(dR);
@@ -190,7 +201,7 @@ namespace mpmcd
 MPMCD_REGISTER_MATERIAL(
   LinearElastic,
   "linear elastic",
-  "Linear isotropic elasticity at small strain (the paper's law), plane "
-  "stress or plane strain, with an incrementally objective stress update "
-  "(in 2D, the polar decomposition of each step's deformation: the stress "
+  "Linear isotropic elasticity at small strain (the paper's law), in 2D "
+  "plane stress or plane strain, with an incrementally objective stress "
+  "update (the polar decomposition of each step's deformation: the stress "
   "turns with its rotation, the strain increment is its stretch minus one).")

@@ -1,8 +1,8 @@
 // The threads over bodies change no bit in 3D, where the bodies' sparse
 // factorisations call BLAS (CHOLMOD, under the BLAS lock): two linear
 // elastic balls colliding obliquely with mu = 0.5 (tests/three_d/
-// two_balls' scene, h = R/5, dt = 2 us), the first 80 steps (the balls
-// touch from step 50), run with one thread and with two
+// two_balls' scene with the balls 0.6 h apart, h = R/5, dt = 2 us), 40
+// steps (the balls touch from step 15), run with one thread and with two
 // (MultithreadInfo::set_thread_limit()); every column of every row of the
 // statistics is the same double. The same on two ranks (two threads each).
 // The scene is checked to do the work the threads share: contacts with
@@ -17,7 +17,7 @@ namespace
   const std::string scene = R"(
 set Dimension = 3
 subsection Time
-  set End time  = 1.6e-4
+  set End time  = 8e-5
   set Time step = 2e-6
 end
 subsection Grid
@@ -42,7 +42,7 @@ subsection Bodies
     end
   end
   subsection Body 1
-    set Center   = 1.8e-3, 8e-4, 6e-4
+    set Center   = 1.66e-3, 8e-4, 6e-4
     set Radius   = 5e-4
     set Velocity = -1, 0, 0
     subsection Linear elastic

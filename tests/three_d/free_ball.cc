@@ -6,8 +6,10 @@
 //    to round-off (1e-12 of the radius, of |v0|), the ball stays stress free
 //    (strain energy below 1e-9 of the kinetic), its mass and volume are
 //    exact, and it does not turn (|omega| below 1e-6 rad/s).
-// 2. Objectivity of the 3D neo-Hookean update: a ball spun at 157 rad/s
-//    about z turns by about 90 degrees in 400 steps. A rigid rotation must
+// 2. Objectivity of the 3D neo-Hookean update, and of the linear elastic
+//    one (the polar decomposition of each step): a ball spun at 157 rad/s
+//    about z turns by about 90 degrees (400 steps of 25 us, the linear
+//    elastic ball 200 of 50 us: twice the turn a step). A rigid rotation must
 //    leave it stress free: the largest von Mises stress stays below 1e-4 E;
 //    the points' volumes are det(F) times their initial volumes (1e-12), the
 //    solid volume stays within 1e-4 of the start, the mass is exact, and the
@@ -117,14 +119,17 @@ end
 
 
   void
-  spinning_ball()
+  spinning_ball(const std::string &material,
+                const std::string &subsection,
+                const unsigned int n_steps)
   {
-    deallog << "spinning ball" << std::endl;
-    const double           E     = 1e7;
-    const std::string      scene = R"(
+    deallog << "spinning ball, " << material << std::endl;
+    const double      E     = 1e7;
+    const std::string scene = R"(
 set Dimension = 3
 subsection Time
-  set Time step = 2.5e-5
+  set Time step = )" + mpmcd::format_number(1e-2 / n_steps) +
+                              R"(
 end
 subsection Grid
   set Cell size    = 1e-4
@@ -140,8 +145,10 @@ subsection Bodies
     set Center           = 7e-4, 7e-4, 7e-4
     set Radius           = 5e-4
     set Angular velocity = 157.07963267948966
-    set Material         = neo-Hookean
-    subsection Neo-Hookean
+    set Material         = )" +
+                              material + R"(
+    subsection )" + subsection +
+                              R"(
       set Young's modulus = 1e7
       set Poisson's ratio = 0.45
     end
@@ -153,7 +160,10 @@ end
 )";
     ParameterHandler       prm;
     mpmcd::Parameters<dim> parameters;
-    mpmcd_tests::read_scene<dim>(scene, prm, parameters, "run_spin");
+    mpmcd_tests::read_scene<dim>(scene,
+                                 prm,
+                                 parameters,
+                                 "run_spin_" + subsection.substr(0, 3));
     mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
     const auto            measure = [&](double &stress, double &identity) {
       stress = identity = 0;
@@ -180,7 +190,7 @@ end
       identity = Utilities::MPI::max(identity, MPI_COMM_WORLD);
     };
     double worst_stress = 0, worst_identity = 0;
-    for (unsigned int i = 0; i < 40; ++i)
+    for (unsigned int i = 0; i < n_steps / 10; ++i)
       {
         sim.run_steps(10);
         double stress, identity;
@@ -203,7 +213,8 @@ end
                                  std::abs(stats.get("body_0_omega_y", r) /
                                         stats.get("body_0_omega_z", r))});
       }
-    std::cerr << "spin: largest von Mises / E = " << worst_stress / E
+    std::cerr << material
+              << " spin: largest von Mises / E = " << worst_stress / E
               << ", |V / (J V0) - 1| <= " << worst_identity
               << ", volume change <= " << worst_volume
               << ", off-axis omega / omega_z <= " << worst_axis
@@ -235,5 +246,6 @@ main(int argc, char *argv[])
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   mpmcd_tests::Log                 log;
   free_fall();
-  spinning_ball();
+  spinning_ball("neo-Hookean", "Neo-Hookean", 400);
+  spinning_ball("linear elastic", "Linear elastic", 200);
 }

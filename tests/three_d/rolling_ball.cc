@@ -1,9 +1,10 @@
 // A linear elastic ball on a wall with Coulomb friction in 3D ('Wall
 // contacts = outline', h = R/5, dt = 10 us; the friction in the contact
 // frame's two tangents, Coulomb's cone in the Gauss-Seidel):
-//  * rolling down a 45 degree incline (gravity tilted, mu = 0.6) for 10 ms:
+//  * doc/step-4's scene, prm/rolling-3d.prm, at h = R/5 for 10 ms: rolling
+//    down a 45 degree incline (gravity tilted, mu = 0.6),
 //    s = x / (g t^2 sin theta) (least-squares fit over the run) within 3.5%
-//    of the rigid ball's 5/14 (the figure at h = R/10 is in doc/design.md),
+//    of the rigid ball's 5/14 (the figures at h = R/10 are in doc/step-4),
 //    omega R / v within 5% of 1 (fit over t >= 2 ms), lift of the centre
 //    below 5e-3 R, the wall's friction impulse equal to the weight's
 //    along the slope less the ball's momentum (to 1e-5 of the weight's), and
@@ -97,6 +98,27 @@ end
   }
 
 
+  // doc/step-4's scene at h = R/5 for 10 ms.
+  mpmcd::Statistics
+  run_step_4()
+  {
+    ParameterHandler       prm;
+    mpmcd::Parameters<dim> parameters;
+    mpmcd::read_parameters<dim>(SOURCE_DIR "/../../prm/rolling-3d.prm",
+                                {{"Grid/Cell size", "1e-4"},
+                                 {"Time/End time", "0.01"},
+                                 {"Output/Directory", "run_rolling"},
+                                 {"Output/Interval", "0"},
+                                 {"Output/Progress", "false"},
+                                 {"Output/Timer summary", "false"}},
+                                prm,
+                                parameters);
+    mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
+    sim.run();
+    return sim.get_statistics();
+  }
+
+
   mpmcd::Statistics
   run(const std::string &name, const std::string &prm_text)
   {
@@ -128,14 +150,12 @@ end
   void
   test_rolling()
   {
-    deallog << "rolling down 45 degrees, mu = 0.6" << std::endl;
-    const double      c = g / std::sqrt(2.);
-    const std::string gravity =
-      mpmcd::format_number(c) + ", 0, " + mpmcd::format_number(-c);
-    const mpmcd::Statistics s =
-      run("rolling", scene("0.01", gravity, "0, 0, 0", "0.6"));
-    const double s_fit = fit_s(s, 1 / std::sqrt(2.));
-    double       ov = 0, vv = 0, lift = 0, across = 0, fx = 0, fz = 0;
+    deallog << "rolling down 45 degrees, mu = 0.6 (prm/rolling-3d.prm)"
+            << std::endl;
+    const double            c     = g / std::sqrt(2.);
+    const mpmcd::Statistics s     = run_step_4();
+    const double            s_fit = fit_s(s, 1 / std::sqrt(2.));
+    double ov = 0, vv = 0, lift = 0, across = 0, fx = 0, fz = 0;
     for (unsigned int r = 1; r < s.n_rows(); ++r)
       {
         const double v = s.get("body_0_vx", r);
@@ -146,8 +166,8 @@ end
           }
         lift   = std::max(lift, s.get("body_0_cz", r) - s.get("body_0_cz", 0));
         across = std::max(across, std::abs(s.get("body_0_cy", r)));
-        fx += s.get("wall_floor_fx", r) * s.get("dt", r);
-        fz += s.get("wall_floor_fz", r) * s.get("dt", r);
+        fx += s.get("wall_incline_fx", r) * s.get("dt", r);
+        fz += s.get("wall_incline_fz", r) * s.get("dt", r);
       }
     const double       ratio = std::abs(fx / fz);
     const unsigned int last  = s.n_rows() - 1;

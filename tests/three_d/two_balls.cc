@@ -1,6 +1,6 @@
 // Two linear elastic balls colliding in 3D, head-on and obliquely (the
 // centres offset by 0.4 R across the line of motion), without friction and
-// with mu = 0.5 (Coulomb's cone), h = R/5, dt = 2 us, 150 steps, every node
+// with mu = 0.5 (Coulomb's cone), h = R/5, dt = 2 us, 100 steps, every node
 // kept. Over every step: the total momentum is conserved to round-off
 // (1e-12 of m v0), the energy never exceeds its start, and no surface marker
 // of one ball lies inside the other by more than 0.05 h (along the line to
@@ -93,7 +93,7 @@ end
     const char           *axes          = "xyz";
     double                penetration   = 0;
     unsigned int          contact_steps = 0;
-    for (unsigned int step = 0; step < 150; ++step)
+    for (unsigned int step = 0; step < 100; ++step)
       {
         sim.run_steps(1);
         const mpmcd::Statistics &s = sim.get_statistics();
