@@ -100,7 +100,7 @@ namespace mpmcd
         state.point += dt * state.velocity;
         // Compressive stress: the bodies push the wall against its normal.
         const double stress =
-          -(force(w, contacts, dt) * wall.normal) / box_width();
+          -(force(w, contacts, dt) * wall.normal) / box_cross_section();
         const double speed =
           wall.max_speed *
           std::clamp((wall.target_stress - stress) / wall.target_stress,
@@ -116,7 +116,7 @@ namespace mpmcd
   double
   Walls<dim>::box_width() const
   {
-    Assert(parameters.box.walls.size() == 4, ExcInternalError());
+    Assert(parameters.box.walls.size() == 2 * dim, ExcInternalError());
     const unsigned int left  = parameters.box.walls[0];
     const unsigned int right = parameters.box.walls[1];
     return (states[right].point - states[left].point) *
@@ -129,11 +129,43 @@ namespace mpmcd
   double
   Walls<dim>::box_height() const
   {
-    Assert(parameters.box.walls.size() == 4, ExcInternalError());
+    Assert(parameters.box.walls.size() == 2 * dim, ExcInternalError());
     const unsigned int bottom = parameters.box.walls[2];
     const unsigned int top    = parameters.box.walls[3];
     return (states[top].point - states[bottom].point) *
            parameters.walls[bottom].normal;
+  }
+
+
+
+  template <int dim>
+  double
+  Walls<dim>::box_depth() const
+  {
+    Assert(parameters.box.walls.size() == 2 * dim, ExcInternalError());
+    AssertThrow(dim == 3, ExcInternalError());
+    const unsigned int back  = parameters.box.walls[4];
+    const unsigned int front = parameters.box.walls[5];
+    return (states[front].point - states[back].point) *
+           parameters.walls[back].normal;
+  }
+
+
+
+  template <int dim>
+  double
+  Walls<dim>::box_cross_section() const
+  {
+    return dim == 2 ? box_width() : box_width() * box_depth();
+  }
+
+
+
+  template <int dim>
+  double
+  Walls<dim>::box_volume() const
+  {
+    return box_cross_section() * box_height();
   }
 
 

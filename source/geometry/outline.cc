@@ -556,7 +556,10 @@ namespace mpmcd
     const double best = outline->nearest_crossing(origin, direction, segments);
     if (std::abs(best) <= guaranteed)
       return best;
-    return outline->nearest_crossing(origin, direction);
+    if constexpr (dim == 3)
+      return std::numeric_limits<double>::infinity();
+    else
+      return outline->nearest_crossing(origin, direction);
   }
 
 

@@ -359,23 +359,44 @@ namespace mpmcd
                                          const BodySystem<dim> &bodies,
                                          const Walls<dim>      &walls) const
   {
-    std::vector<PackedDisk> disks;
+    std::vector<PackedGrain<dim>> disks;
     for (unsigned int k = 0; k < bodies.n_bodies(); ++k)
       {
-        // The centroid of the outline polygon and the radius of its area.
-        const auto &p    = bodies.body(k).outline.markers();
-        double      area = 0, cx = 0, cy = 0;
-        for (unsigned int i = 0; i < p.size(); ++i)
+        const auto &p = bodies.body(k).outline.markers();
+        if constexpr (dim == 2)
           {
-            const Point<dim> &a     = p[i];
-            const Point<dim> &b     = p[(i + 1) % p.size()];
-            const double      cross = a[0] * b[1] - b[0] * a[1];
-            area += cross / 2;
-            cx += (a[0] + b[0]) * cross / 6;
-            cy += (a[1] + b[1]) * cross / 6;
+            // The centroid of the outline polygon and the radius of its
+            // area.
+            double area = 0, cx = 0, cy = 0;
+            for (unsigned int i = 0; i < p.size(); ++i)
+              {
+                const Point<dim> &a     = p[i];
+                const Point<dim> &b     = p[(i + 1) % p.size()];
+                const double      cross = a[0] * b[1] - b[0] * a[1];
+                area += cross / 2;
+                cx += (a[0] + b[0]) * cross / 6;
+                cy += (a[1] + b[1]) * cross / 6;
+              }
+            disks.push_back(
+              {Point<2>(cx / area, cy / area), std::sqrt(area / numbers::PI)});
           }
-        disks.push_back(
-          {Point<2>(cx / area, cy / area), std::sqrt(area / numbers::PI)});
+        else
+          {
+            // The centroid of the closed surface (tetrahedra from its first
+            // marker) and the radius of a sphere of its volume.
+            double         volume = 0;
+            Tensor<1, dim> moment;
+            for (const auto &t : bodies.body(k).outline.facets())
+              {
+                const Tensor<1, dim> a = p[t[0]] - p[0], b = p[t[1]] - p[0],
+                                     c = p[t[2]] - p[0];
+                const double v = scalar_product(a, cross_product_3d(b, c)) / 6;
+                volume += v;
+                moment += v * (a + b + c) / 4;
+              }
+            disks.push_back({p[0] + moment / volume,
+                             std::cbrt(3 * volume / (4 * numbers::PI))});
+          }
       }
     // Rigid grains of a preparation may overlap a little (their contacts
     // hold velocities, not positions): shrink the disks so that they at
@@ -384,11 +405,8 @@ namespace mpmcd
     for (unsigned int w = 0; w < walls.n_walls(); ++w)
       for (auto &disk : disks)
         {
-          Point<dim> c;
-          c[0] = disk.center[0];
-          c[1] = disk.center[1];
           const double distance =
-            (c - walls.state(w).point) * parameters.walls[w].normal;
+            (disk.center - walls.state(w).point) * parameters.walls[w].normal;
           if (distance < disk.radius)
             {
               largest_cut = std::max(largest_cut, disk.radius - distance);
@@ -412,12 +430,17 @@ namespace mpmcd
 
     std::ostringstream comment;
     comment << "mpmcd packing: " << disks.size()
-            << " disks at t = " << clock.time() << " s, step " << clock.step();
+            << (dim == 2 ? " disks" : " spheres") << " at t = " << clock.time()
+            << " s, step " << clock.step();
     if (!parameters.box.walls.empty())
-      comment << "\nbox width " << std::setprecision(12) << walls.box_width()
-              << " m, height " << walls.box_height() << " m";
+      {
+        comment << "\nbox width " << std::setprecision(12) << walls.box_width();
+        if (dim == 3)
+          comment << " m, depth " << walls.box_depth();
+        comment << " m, height " << walls.box_height() << " m";
+      }
     comment << "\nradii reduced by at most " << std::setprecision(3)
-            << largest_cut << " m so that no two disks and no disk and wall "
+            << largest_cut << " m so that no two grains and no grain and wall "
             << "overlap";
     write_packing(packing_file(), disks, comment.str());
   }

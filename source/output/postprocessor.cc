@@ -303,20 +303,21 @@ namespace mpmcd
     statistics.add_value("solid_volume", sums[2]);
     if (!parameters.box.walls.empty())
       {
-        const double width = walls.box_width(), height = walls.box_height();
-        const unsigned int top = parameters.box.walls[3];
+        const double       height  = walls.box_height();
+        const double       section = walls.box_cross_section();
+        const double       volume  = walls.box_volume();
+        const unsigned int top     = parameters.box.walls[3];
         statistics.add_value("box_height", height);
         statistics.add_value("vertical_strain",
                              std::log(walls.initial_box_height() / height));
         statistics.add_value("top_stress",
                              -(walls.force(top, contacts, clock.step_size()) *
                                parameters.walls[top].normal) /
-                               width);
-        statistics.add_value("packing_fraction", sums[2] / (width * height));
+                               section);
+        statistics.add_value("packing_fraction", sums[2] / volume);
         if (nb > 1)
           statistics.add_value("overlap_area",
-                               total_overlap_area(bodies, contacts) /
-                                 (width * height));
+                               total_overlap_area(bodies, contacts) / volume);
       }
     if (nb > 1)
       {

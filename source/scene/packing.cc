@@ -4,6 +4,7 @@
 #include <deal.II/base/numbers.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -24,80 +25,118 @@ namespace mpmcd
      * two centres closer than @p width lie in the same or neighbouring cells.
      * The cells are enlarged so that there are about as many as items.
      */
+    template <int dim>
     struct CellList
     {
       /**
        * Buckets over the box from @p lower to @p upper for about @p n_items
        * items.
        */
-      CellList(const Point<2>    &lower_corner,
-               const Point<2>    &upper_corner,
+      CellList(const Point<dim>  &lower_corner,
+               const Point<dim>  &upper_corner,
                const double       width,
                const unsigned int n_items)
         : lower(lower_corner)
       {
-        const double extent[2] = {upper_corner[0] - lower[0],
-                                  upper_corner[1] - lower[1]};
-        double       w         = std::max({width,
-                                           std::sqrt(extent[0] * extent[1] / n_items),
-                                           std::max(extent[0], extent[1]) / (n_items + 1.)});
+        double extent[dim], volume = 1, longest = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            extent[d] = upper_corner[d] - lower[d];
+            volume *= extent[d];
+            longest = std::max(longest, extent[d]);
+          }
+        const double per_item = volume / n_items;
+        double       w =
+          std::max({width,
+                    dim == 2 ? std::sqrt(per_item) : std::cbrt(per_item),
+                    longest / (n_items + 1.)});
         // Round-off in the cell index must not make neighbours two apart.
         w *= 1 + 1e-9;
-        for (unsigned int d = 0; d < 2; ++d)
+        std::size_t n_cells = 1;
+        for (unsigned int d = 0; d < dim; ++d)
           {
             const double count = std::floor(extent[d] / w);
             n[d]       = count < 1 ? 1 : static_cast<unsigned int>(count);
             inverse[d] = n[d] / std::max(extent[d], 1e-300);
+            n_cells *= n[d];
           }
-        buckets.resize(static_cast<std::size_t>(n[0]) * n[1]);
+        buckets.resize(n_cells);
       }
 
       /**
        * The cell coordinate of @p p in direction @p d, clamped to the grid.
        */
       unsigned int
-      index(const Point<2> &p, const unsigned int d) const
+      index(const Point<dim> &p, const unsigned int d) const
       {
         const double t = (p[d] - lower[d]) * inverse[d];
         return t <= 0 ? 0 : std::min(static_cast<unsigned int>(t), n[d] - 1);
       }
 
       /**
-       * The bucket of cell (@p i, @p j).
+       * The bucket of the cell of the coordinates @p c.
        */
       std::vector<unsigned int> &
-      bucket(const unsigned int i, const unsigned int j)
+      bucket(const std::array<unsigned int, dim> &c)
       {
-        return buckets[i + static_cast<std::size_t>(n[0]) * j];
+        std::size_t k = c[dim - 1];
+        for (int d = dim - 2; d >= 0; --d)
+          k = k * n[d] + c[d];
+        return buckets[k];
       }
 
       /**
-       * Call @p f with the index of every item in the 3x3 cells about @p p.
-       * Stops and returns false as soon as @p f returns false.
+       * The bucket of the cell that holds @p p.
+       */
+      std::vector<unsigned int> &
+      bucket(const Point<dim> &p)
+      {
+        std::array<unsigned int, dim> c;
+        for (unsigned int d = 0; d < dim; ++d)
+          c[d] = index(p, d);
+        return bucket(c);
+      }
+
+      /**
+       * Call @p f with the index of every item in the 3^dim cells about
+       * @p p. Stops and returns false as soon as @p f returns false.
        */
       bool
-      for_each_near(const Point<2>                          &p,
+      for_each_near(const Point<dim>                        &p,
                     const std::function<bool(unsigned int)> &f)
       {
-        const unsigned int i = index(p, 0), j = index(p, 1);
-        for (unsigned int jj = (j == 0 ? 0 : j - 1);
-             jj <= std::min(j + 1, n[1] - 1);
-             ++jj)
-          for (unsigned int ii = (i == 0 ? 0 : i - 1);
-               ii <= std::min(i + 1, n[0] - 1);
-               ++ii)
-            for (const unsigned int q : bucket(ii, jj))
+        std::array<unsigned int, dim> first, last, c;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const unsigned int i = index(p, d);
+            first[d]             = i == 0 ? 0 : i - 1;
+            last[d]              = std::min(i + 1, n[d] - 1);
+          }
+        // The cells in lexicographic order, x fastest.
+        c = first;
+        for (;;)
+          {
+            for (const unsigned int q : bucket(c))
               if (!f(q))
                 return false;
-        return true;
+            unsigned int d = 0;
+            while (d < dim && c[d] == last[d])
+              {
+                c[d] = first[d];
+                ++d;
+              }
+            if (d == dim)
+              return true;
+            ++c[d];
+          }
       }
 
       /** Lower corner of the grid. */
-      Point<2> lower;
+      Point<dim> lower;
       /** Number of cells in each direction. */
-      unsigned int n[2];
+      unsigned int n[dim];
       /** Inverse cell width in each direction. */
-      double inverse[2];
+      double inverse[dim];
       /** The items of each cell, x fastest. */
       std::vector<std::vector<unsigned int>> buckets;
     };
@@ -107,10 +146,22 @@ namespace mpmcd
      * (a, b) and (b, a) to the last bit, so that the generator's test and
      * minimum_clearance() agree exactly.
      */
+    template <int dim>
     double
-    clearance(const PackedDisk &a, const PackedDisk &b)
+    clearance(const PackedGrain<dim> &a, const PackedGrain<dim> &b)
     {
       return a.center.distance(b.center) - (a.radius + b.radius);
+    }
+
+    /**
+     * The area pi r^2 of a disk (dim = 2), the volume 4/3 pi r^3 of a sphere
+     * (dim = 3).
+     */
+    template <int dim>
+    double
+    grain_measure(const double r)
+    {
+      return dim == 2 ? numbers::PI * r * r : 4. / 3 * numbers::PI * r * r * r;
     }
 
     /**
@@ -144,15 +195,15 @@ namespace mpmcd
     }
 
     /**
-     * Parse exactly three numbers, separated by blanks and optionally one
-     * comma, from @p line into @p values; false if the line is not that. A
-     * number out of the range of double is stored as infinity.
+     * Parse exactly @p n numbers, separated by blanks and optionally one
+     * comma each, from @p line into @p values; false if the line is not
+     * that. A number out of the range of double is stored as infinity.
      */
     bool
-    parse_three_numbers(const std::string &line, double (&values)[3])
+    parse_numbers(const std::string &line, const unsigned int n, double *values)
     {
       const char *p = line.data(), *const end = line.data() + line.size();
-      for (unsigned int k = 0; k < 3; ++k)
+      for (unsigned int k = 0; k < n; ++k)
         {
           const char *const start = p;
           while (p != end && is_blank(*p))
@@ -182,12 +233,13 @@ namespace mpmcd
 
 
 
-  std::vector<PackedDisk>
-  generate_random_packing(const PackingParameters &parameters)
+  template <int dim>
+  std::vector<PackedGrain<dim>>
+  generate_random_packing(const PackingParameters<dim> &parameters)
   {
-    const double    r = parameters.mean_radius, p = parameters.polydispersity;
-    const double    gap   = parameters.minimum_gap;
-    const Point<2> &lower = parameters.lower, &upper = parameters.upper;
+    const double      r = parameters.mean_radius, p = parameters.polydispersity;
+    const double      gap   = parameters.minimum_gap;
+    const Point<dim> &lower = parameters.lower, &upper = parameters.upper;
     AssertThrow(parameters.n_disks > 0,
                 ExcMessage("'Packing/Number of disks' must be positive."));
     AssertThrow(r > 0 && std::isfinite(r),
@@ -198,7 +250,7 @@ namespace mpmcd
                 ExcMessage("'Packing/Minimum gap' must not be negative."));
     AssertThrow(parameters.max_attempts > 0,
                 ExcMessage("'Packing/Maximum attempts' must be positive."));
-    for (unsigned int d = 0; d < 2; ++d)
+    for (unsigned int d = 0; d < dim; ++d)
       {
         AssertThrow(std::isfinite(lower[d]) && std::isfinite(upper[d]) &&
                       upper[d] > lower[d],
@@ -221,28 +273,31 @@ namespace mpmcd
       radius = r * (1 - p + 2 * p * uniform(rng));
     std::sort(radii.begin(), radii.end(), std::greater<double>());
 
-    const double box_area = (upper[0] - lower[0]) * (upper[1] - lower[1]);
-    std::vector<PackedDisk> disks;
+    double box_area = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      box_area *= upper[d] - lower[d];
+    std::vector<PackedGrain<dim>> disks;
     disks.reserve(radii.size());
-    CellList cells(lower, upper, 2 * radii[0] + gap, parameters.n_disks);
-    double   solid_area = 0, requested_area = 0;
+    CellList<dim> cells(lower, upper, 2 * radii[0] + gap, parameters.n_disks);
+    double        solid_area = 0, requested_area = 0;
     for (const double radius : radii)
-      requested_area += numbers::PI * radius * radius;
+      requested_area += grain_measure<dim>(radius);
     for (const double radius : radii)
       {
-        PackedDisk disk{Point<2>(), radius};
-        bool       placed = false;
+        PackedGrain<dim> disk{Point<dim>(), radius};
+        bool             placed = false;
         for (unsigned int a = 0; a < parameters.max_attempts && !placed; ++a)
           {
-            // x before y: one statement each, for a fixed order of draws.
-            for (unsigned int d = 0; d < 2; ++d)
+            // x before y (before z): one statement each, for a fixed order
+            // of draws.
+            for (unsigned int d = 0; d < dim; ++d)
               {
                 const double lo = lower[d] + (radius + gap);
                 const double hi = upper[d] - (radius + gap);
                 disk.center[d]  = lo + (hi - lo) * uniform(rng);
               }
             bool inside = true;
-            for (unsigned int d = 0; d < 2; ++d)
+            for (unsigned int d = 0; d < dim; ++d)
               inside = inside && (disk.center[d] - lower[d]) - radius >= gap &&
                        (upper[d] - disk.center[d]) - radius >= gap;
             placed =
@@ -267,21 +322,22 @@ namespace mpmcd
             ", found no free place in " +
             std::to_string(parameters.max_attempts) +
             " random tries ('Packing/Maximum attempts'). Random sequential " +
-            "addition jams near a packing fraction of 0.55."));
-        cells.bucket(cells.index(disk.center, 0), cells.index(disk.center, 1))
-          .push_back(disks.size());
+            "addition jams near a packing fraction of " +
+            (dim == 2 ? "0.55." : "0.38.")));
+        cells.bucket(disk.center).push_back(disks.size());
         disks.push_back(disk);
-        solid_area += numbers::PI * radius * radius;
+        solid_area += grain_measure<dim>(radius);
       }
     return disks;
   }
 
 
 
+  template <int dim>
   void
-  write_packing(const std::string             &filename,
-                const std::vector<PackedDisk> &disks,
-                const std::string             &comment)
+  write_packing(const std::string                   &filename,
+                const std::vector<PackedGrain<dim>> &disks,
+                const std::string                   &comment)
   {
     std::ofstream out(filename);
     AssertThrow(out,
@@ -291,10 +347,13 @@ namespace mpmcd
     std::istringstream comment_lines(comment);
     for (std::string line; std::getline(comment_lines, line);)
       out << "# " << line << '\n';
-    out << "# x y r\n" << std::setprecision(17);
-    for (const PackedDisk &disk : disks)
-      out << disk.center[0] << ' ' << disk.center[1] << ' ' << disk.radius
-          << '\n';
+    out << (dim == 2 ? "# x y r\n" : "# x y z r\n") << std::setprecision(17);
+    for (const PackedGrain<dim> &disk : disks)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          out << disk.center[d] << ' ';
+        out << disk.radius << '\n';
+      }
     out.close();
     AssertThrow(out,
                 ExcMessage("Could not write the packing file '" + filename +
@@ -303,7 +362,8 @@ namespace mpmcd
 
 
 
-  std::vector<PackedDisk>
+  template <int dim>
+  std::vector<PackedGrain<dim>>
   read_packing(const std::string         &filename,
                std::vector<unsigned int> *line_numbers)
   {
@@ -313,8 +373,9 @@ namespace mpmcd
     AssertThrow(in,
                 ExcMessage("Cannot open the packing file '" + filename +
                            "' for reading."));
-    std::vector<PackedDisk> disks;
-    unsigned int            line_number = 0;
+    std::vector<PackedGrain<dim>> disks;
+    unsigned int                  line_number = 0;
+    const std::string             numbers = dim == 2 ? "'x y r'" : "'x y z r'";
     for (std::string line; std::getline(in, line);)
       {
         ++line_number;
@@ -323,19 +384,27 @@ namespace mpmcd
           continue;
         const std::string where = "Packing file '" + filename + "', line " +
                                   std::to_string(line_number) + ": ";
-        double values[3];
-        AssertThrow(parse_three_numbers(line, values),
-                    ExcMessage(where + "expected three numbers 'x y r' " +
-                               "(separated by spaces, tabs or a comma), " +
+        double values[dim + 1];
+        AssertThrow(parse_numbers(line, dim + 1, values),
+                    ExcMessage(where + "expected " +
+                               (dim == 2 ? "three" : "four") + " numbers " +
+                               numbers +
+                               " (separated by spaces, tabs or a comma), " +
                                "found '" + line + "'."));
-        AssertThrow(std::isfinite(values[0]) && std::isfinite(values[1]) &&
-                      std::isfinite(values[2]),
-                    ExcMessage(where + "the numbers 'x y r' must be finite, " +
-                               "found '" + line + "'."));
-        AssertThrow(values[2] > 0,
+        bool finite = true;
+        for (const double v : values)
+          finite = finite && std::isfinite(v);
+        AssertThrow(finite,
+                    ExcMessage(where + "the numbers " + numbers +
+                               " must be finite, found '" + line + "'."));
+        AssertThrow(values[dim] > 0,
                     ExcMessage(where + "the radius r must be positive, " +
                                "found '" + line + "'."));
-        disks.push_back({Point<2>(values[0], values[1]), values[2]});
+        PackedGrain<dim> grain;
+        for (unsigned int d = 0; d < dim; ++d)
+          grain.center[d] = values[d];
+        grain.radius = values[dim];
+        disks.push_back(grain);
         if (line_numbers != nullptr)
           line_numbers->push_back(line_number);
       }
@@ -343,29 +412,32 @@ namespace mpmcd
                 ExcMessage("Could not read the packing file '" + filename +
                            "'."));
     AssertThrow(!disks.empty(),
-                ExcMessage("The packing file '" + filename +
-                           "' holds no disks: expected lines 'x y r' besides " +
+                ExcMessage("The packing file '" + filename + "' holds no " +
+                           (dim == 2 ? "disks" : "spheres") +
+                           ": expected lines " + numbers + " besides " +
                            "blank lines and '#' comments."));
     return disks;
   }
 
 
 
+  template <int dim>
   double
-  minimum_clearance(const std::vector<PackedDisk> &disks)
+  minimum_clearance(const std::vector<PackedGrain<dim>> &disks)
   {
     if (disks.size() < 2)
       return std::numeric_limits<double>::infinity();
-    Point<2> lower = disks[0].center, upper = disks[0].center;
-    double   r_max = 0;
-    for (const PackedDisk &disk : disks)
+    Point<dim> lower = disks[0].center, upper = disks[0].center;
+    double     r_max = 0;
+    for (const PackedGrain<dim> &disk : disks)
       {
-        AssertThrow(std::isfinite(disk.center[0]) &&
-                      std::isfinite(disk.center[1]) &&
-                      std::isfinite(disk.radius),
+        bool finite = std::isfinite(disk.radius);
+        for (unsigned int d = 0; d < dim; ++d)
+          finite = finite && std::isfinite(disk.center[d]);
+        AssertThrow(finite,
                     ExcMessage("minimum_clearance(): a disk's centre or "
                                "radius is not finite."));
-        for (unsigned int d = 0; d < 2; ++d)
+        for (unsigned int d = 0; d < dim; ++d)
           {
             lower[d] = std::min(lower[d], disk.center[d]);
             upper[d] = std::max(upper[d], disk.center[d]);
@@ -376,16 +448,16 @@ namespace mpmcd
     // Pairs with a clearance below `search` are centres closer than the cell
     // width, in neighbouring cells. If the least clearance found is not below
     // `search`, a pair further apart may be closer: widen the cells.
+    double volume = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      volume *= upper[d] - lower[d];
     double search =
-      std::sqrt((upper[0] - lower[0]) * (upper[1] - lower[1]) / n) + r_max;
+      (dim == 2 ? std::sqrt(volume / n) : std::cbrt(volume / n)) + r_max;
     for (;;)
       {
-        CellList cells(lower, upper, 2 * r_max + search, n);
+        CellList<dim> cells(lower, upper, 2 * r_max + search, n);
         for (unsigned int k = 0; k < n; ++k)
-          cells
-            .bucket(cells.index(disks[k].center, 0),
-                    cells.index(disks[k].center, 1))
-            .push_back(k);
+          cells.bucket(disks[k].center).push_back(k);
         double least = std::numeric_limits<double>::infinity();
         for (unsigned int k = 0; k < n; ++k)
           cells.for_each_near(disks[k].center, [&](const unsigned int q) {
@@ -393,7 +465,10 @@ namespace mpmcd
               least = std::min(least, clearance(disks[k], disks[q]));
             return true;
           });
-        if (least < search || (cells.n[0] <= 2 && cells.n[1] <= 2))
+        bool coarse = true;
+        for (unsigned int d = 0; d < dim; ++d)
+          coarse = coarse && cells.n[d] <= 2;
+        if (least < search || coarse)
           return least;
         search *= 4;
       }
@@ -401,12 +476,40 @@ namespace mpmcd
 
 
 
+  template <int dim>
   double
-  packing_solid_area(const std::vector<PackedDisk> &disks)
+  packing_solid_area(const std::vector<PackedGrain<dim>> &disks)
   {
     double area = 0;
-    for (const PackedDisk &disk : disks)
-      area += numbers::PI * disk.radius * disk.radius;
+    for (const PackedGrain<dim> &disk : disks)
+      area += grain_measure<dim>(disk.radius);
     return area;
   }
+
+
+
+  template std::vector<PackedGrain<2>>
+  generate_random_packing(const PackingParameters<2> &);
+  template std::vector<PackedGrain<3>>
+  generate_random_packing(const PackingParameters<3> &);
+  template void
+  write_packing(const std::string &,
+                const std::vector<PackedGrain<2>> &,
+                const std::string &);
+  template void
+  write_packing(const std::string &,
+                const std::vector<PackedGrain<3>> &,
+                const std::string &);
+  template std::vector<PackedGrain<2>>
+  read_packing<2>(const std::string &, std::vector<unsigned int> *);
+  template std::vector<PackedGrain<3>>
+  read_packing<3>(const std::string &, std::vector<unsigned int> *);
+  template double
+  minimum_clearance(const std::vector<PackedGrain<2>> &);
+  template double
+  minimum_clearance(const std::vector<PackedGrain<3>> &);
+  template double
+  packing_solid_area(const std::vector<PackedGrain<2>> &);
+  template double
+  packing_solid_area(const std::vector<PackedGrain<3>> &);
 } // namespace mpmcd

@@ -255,12 +255,15 @@ namespace mpmcd
       prm.declare_entry(
         "Walls",
         "",
-        Patterns::List(Patterns::Anything(), 0, 4),
+        Patterns::List(Patterns::Anything(), 0, 6),
         "The walls of a rectangular box, in the order left, right, bottom, "
-        "top (names from 'Walls/Names'), or empty. With a box, "
-        "statistics.csv has box_height, vertical_strain (ln(h0/h)), "
-        "top_stress (top wall force over the box width), packing_fraction "
-        "(solid volume over box area) and overlap_area over the box area.");
+        "top (names from 'Walls/Names'), and in 3D then back, front; or "
+        "empty. With a box, statistics.csv has box_height, vertical_strain "
+        "(ln(h0/h)), top_stress (top wall force over the box width, over "
+        "width times depth in 3D), packing_fraction (solid volume over box "
+        "area, over box volume in 3D) and overlap_area (the area covered by "
+        "two bodies at once over the box area; in 3D the volume over the "
+        "box volume).");
     }
     prm.leave_subsection();
   }
@@ -276,12 +279,14 @@ namespace mpmcd
     const std::vector<std::string> box_names =
       Utilities::split_string_list(prm.get("Walls"), ',');
     prm.leave_subsection();
-    require(box_names.empty() || box_names.size() == 4,
-            "Parameter 'Box/Walls' must name four walls (left, right, bottom, "
-            "top) or none.");
-    require(dim == 2 || box_names.empty(),
-            "Parameter 'Box/Walls': the box is implemented in 2D only; with "
-            "'Dimension' = 3 leave it empty.");
+    if (dim == 2)
+      require(box_names.empty() || box_names.size() == 4,
+              "Parameter 'Box/Walls' must name four walls (left, right, "
+              "bottom, top) or none.");
+    else
+      require(box_names.empty() || box_names.size() == 6,
+              "Parameter 'Box/Walls' must name six walls (left, right, "
+              "bottom, top, back, front) or none with 'Dimension' = 3.");
     this->walls.clear();
     for (const auto &name : box_names)
       this->walls.push_back(find_wall(walls, name, "Box/Walls"));

@@ -19,8 +19,9 @@ namespace mpmcd
         "Source",
         "none",
         Patterns::Selection("none|file|random"),
-        "Disks added to the bodies of 'Bodies': 'none'; 'file', one disk a "
-        "line 'x y r' from 'File' (lines starting with # are comments); "
+        "Disks (spheres in 3D) added to the bodies of 'Bodies': 'none'; "
+        "'file', one disk a line 'x y r' ('x y z r' in 3D) from 'File' "
+        "(lines starting with # are comments); "
         "'random', 'Number of disks' placed at random without overlap in "
         "the box from 'Box lower corner' to 'Box upper corner'. Every disk "
         "takes the entries of the subsection 'Grains'.");
@@ -105,19 +106,11 @@ namespace mpmcd
     random.polydispersity      = prm.get_double("Polydispersity");
     const Tensor<1, dim> lower = get_vector<dim>(prm, "Box lower corner");
     const Tensor<1, dim> upper = get_vector<dim>(prm, "Box upper corner");
-    random.lower               = Point<2>(lower[0], lower[1]);
-    random.upper               = Point<2>(upper[0], upper[1]);
+    random.lower               = Point<dim>(lower);
+    random.upper               = Point<dim>(upper);
     random.minimum_gap         = prm.get_double("Minimum gap");
     random.seed                = prm.get_integer("Seed");
-    if (dim == 3 && source != PackingSource::none)
-      {
-        prm.leave_subsection();
-        require(false,
-                "Parameter 'Packing/Source': packings are implemented in 2D "
-                "only; with 'Dimension' = 3 leave it 'none' and give the "
-                "bodies in 'Bodies'.");
-      }
-    std::vector<PackedDisk> disks;
+    std::vector<PackedGrain<dim>> disks;
     if (source == PackingSource::file)
       {
         require(!file.empty(),
@@ -127,7 +120,7 @@ namespace mpmcd
           file = input_directory + "/" + file;
         try
           {
-            disks = read_packing(file, &file_lines);
+            disks = read_packing<dim>(file, &file_lines);
           }
         catch (const std::exception &e)
           {
@@ -166,9 +159,8 @@ namespace mpmcd
         for (const auto &disk : disks)
           {
             BodyParameters<dim> body = grains;
-            for (unsigned int d = 0; d < 2; ++d)
-              body.center[d] = disk.center[d];
-            body.radius = disk.radius;
+            body.center              = disk.center;
+            body.radius              = disk.radius;
             bodies.push_back(body);
           }
       }

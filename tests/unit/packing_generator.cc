@@ -28,16 +28,21 @@ namespace
   /**
    * Whether two lists of disks are the same to the last bit.
    */
+  template <int dim>
   bool
-  identical(const std::vector<mpmcd::PackedDisk> &a,
-            const std::vector<mpmcd::PackedDisk> &b)
+  identical(const std::vector<mpmcd::PackedGrain<dim>> &a,
+            const std::vector<mpmcd::PackedGrain<dim>> &b)
   {
     if (a.size() != b.size())
       return false;
     for (unsigned int k = 0; k < a.size(); ++k)
-      if (a[k].center[0] != b[k].center[0] ||
-          a[k].center[1] != b[k].center[1] || a[k].radius != b[k].radius)
-        return false;
+      {
+        if (a[k].radius != b[k].radius)
+          return false;
+        for (unsigned int d = 0; d < dim; ++d)
+          if (a[k].center[d] != b[k].center[d])
+            return false;
+      }
     return true;
   }
 
@@ -77,7 +82,7 @@ namespace
    * or "" if it does not throw.
    */
   std::string
-  generate_error(const mpmcd::PackingParameters &p)
+  generate_error(const mpmcd::PackingParameters<2> &p)
   {
     try
       {
@@ -110,7 +115,7 @@ main(int argc, char **argv)
   mpmcd_tests::Log                 log;
   std::cerr << std::setprecision(8);
 
-  mpmcd::PackingParameters parameters;
+  mpmcd::PackingParameters<2> parameters;
   parameters.n_disks        = 200;
   parameters.mean_radius    = 0.5e-3;
   parameters.polydispersity = 0.1;
@@ -193,8 +198,8 @@ main(int argc, char **argv)
   mpmcd_tests::check("the same seed gives bit-identical disks",
                      identical(disks,
                                mpmcd::generate_random_packing(parameters)));
-  mpmcd::PackingParameters other = parameters;
-  other.seed                     = 8;
+  mpmcd::PackingParameters<2> other = parameters;
+  other.seed                        = 8;
   mpmcd_tests::check("another seed gives other disks",
                      !identical(disks, mpmcd::generate_random_packing(other)));
 
@@ -269,16 +274,16 @@ main(int argc, char **argv)
                               "no_such_packing.txt"));
 
   // Too dense, and invalid parameters.
-  mpmcd::PackingParameters dense = parameters;
-  dense.n_disks                  = 2000;
-  const std::string too_dense    = generate_error(dense);
+  mpmcd::PackingParameters<2> dense = parameters;
+  dense.n_disks                     = 2000;
+  const std::string too_dense       = generate_error(dense);
   std::cerr << "message for 2000 disks: " << too_dense << std::endl;
   mpmcd_tests::check("2000 disks in the box throw, saying how many fit",
                      contains(too_dense, "Too many disks for the box") &&
                        contains(too_dense, "were placed") &&
                        contains(too_dense, "Packing/Number of disks"));
-  mpmcd::PackingParameters invalid = parameters;
-  invalid.polydispersity           = 1;
+  mpmcd::PackingParameters<2> invalid = parameters;
+  invalid.polydispersity              = 1;
   mpmcd_tests::check("polydispersity 1 throws",
                      contains(generate_error(invalid), "Polydispersity"));
   invalid         = parameters;
@@ -297,7 +302,7 @@ main(int argc, char **argv)
   // minimum_clearance: overlaps are negative; a far closest pair is found.
   mpmcd_tests::check("minimum_clearance of overlapping disks is negative",
                      std::abs(
-                       mpmcd::minimum_clearance(
+                       mpmcd::minimum_clearance<2>(
                          {{Point<2>(0, 0), 0.3}, {Point<2>(1, 0), 0.8}}) +
                        0.1) < 1e-15);
   // A 4 x 4 lattice: its spacing exceeds the first search radius.
@@ -308,5 +313,98 @@ main(int argc, char **argv)
                      std::abs(mpmcd::minimum_clearance(sparse) - (1 - 2e-3)) <
                        1e-12);
   mpmcd_tests::check("minimum_clearance of one disk is infinite",
-                     std::isinf(mpmcd::minimum_clearance({sparse[0]})));
+                     std::isinf(mpmcd::minimum_clearance<2>({sparse[0]})));
+
+  // Spheres (dim = 3): the same generator, a random packing of 300 spheres
+  // in a cube.
+  {
+    mpmcd::PackingParameters<3> spheres;
+    spheres.n_disks        = 300;
+    spheres.mean_radius    = 0.5e-3;
+    spheres.polydispersity = 0.1;
+    spheres.lower          = Point<3>(0, 0, 0);
+    spheres.upper          = Point<3>(10e-3, 10e-3, 10e-3);
+    spheres.minimum_gap    = 1e-6;
+    spheres.seed           = 7;
+    const auto balls       = mpmcd::generate_random_packing(spheres);
+    mpmcd_tests::check("3D: all spheres placed",
+                       balls.size() == spheres.n_disks);
+    bool inside_3d = true;
+    for (const auto &ball : balls)
+      for (unsigned int d = 0; d < 3; ++d)
+        inside_3d = inside_3d &&
+                    (ball.center[d] - spheres.lower[d]) - ball.radius >=
+                      spheres.minimum_gap * (1 - 1e-12) &&
+                    (spheres.upper[d] - ball.center[d]) - ball.radius >=
+                      spheres.minimum_gap * (1 - 1e-12);
+    mpmcd_tests::check("3D: every sphere inside the box, the gap from its "
+                       "sides",
+                       inside_3d);
+    double brute_3d = std::numeric_limits<double>::infinity();
+    for (unsigned int i = 0; i < balls.size(); ++i)
+      for (unsigned int j = i + 1; j < balls.size(); ++j)
+        brute_3d = std::min(brute_3d,
+                            balls[i].center.distance(balls[j].center) -
+                              (balls[i].radius + balls[j].radius));
+    const double clearance_3d = mpmcd::minimum_clearance(balls);
+    mpmcd_tests::check("3D: no two spheres closer than the gap",
+                       clearance_3d >= spheres.minimum_gap * (1 - 1e-12));
+    mpmcd_tests::check("3D: minimum_clearance = least clearance of all pairs",
+                       clearance_3d == brute_3d);
+    double volume = 0;
+    for (const auto &ball : balls)
+      volume += 4. / 3 * numbers::PI * std::pow(ball.radius, 3);
+    mpmcd_tests::check("3D: solid volume = sum 4/3 pi r^3",
+                       mpmcd_tests::relative_difference(
+                         mpmcd::packing_solid_area(balls), volume) < 1e-12);
+    std::cerr << "3D packing fraction " << volume / 1e-6 << ", clearance "
+              << clearance_3d << std::endl;
+    mpmcd_tests::check("3D: the same seed gives bit-identical spheres",
+                       identical(balls,
+                                 mpmcd::generate_random_packing(spheres)));
+    mpmcd::PackingParameters<3> other_3d = spheres;
+    other_3d.seed                        = 8;
+    mpmcd_tests::check("3D: another seed gives other spheres",
+                       !identical(balls,
+                                  mpmcd::generate_random_packing(other_3d)));
+    mpmcd::write_packing("packing_3d.txt", balls, "300 spheres");
+    mpmcd_tests::check("3D: write_packing then read_packing<3>: the same "
+                       "numbers",
+                       identical(balls,
+                                 mpmcd::read_packing<3>("packing_3d.txt")));
+    std::ifstream header("packing_3d.txt");
+    std::string   first, second;
+    std::getline(header, first);
+    std::getline(header, second);
+    mpmcd_tests::check("3D: the file starts with '# x y z r'",
+                       first == "# 300 spheres" && second == "# x y z r");
+    // A 3D file read as 2D, and a 2D file read as 3D, are errors.
+    const auto read_error = [](const std::string &file, const bool three) {
+      try
+        {
+          if (three)
+            mpmcd::read_packing<3>(file);
+          else
+            mpmcd::read_packing<2>(file);
+        }
+      catch (const std::exception &e)
+        {
+          return std::string(e.what());
+        }
+      return std::string();
+    };
+    mpmcd_tests::check("3D: a file 'x y z r' read in 2D is an error",
+                       contains(read_error("packing_3d.txt", false),
+                                "expected three numbers"));
+    mpmcd_tests::check("3D: a file 'x y r' read in 3D is an error",
+                       contains(read_error("packing_roundtrip.txt", true),
+                                "expected four numbers"));
+    // A 3 x 3 x 3 lattice of unit spacing.
+    std::vector<mpmcd::PackedGrain<3>> lattice;
+    for (unsigned int k = 0; k < 27; ++k)
+      lattice.push_back({Point<3>(k % 3, (k / 3) % 3, k / 9), 1e-3});
+    mpmcd_tests::check("3D: minimum_clearance of a sparse lattice",
+                       std::abs(mpmcd::minimum_clearance(lattice) -
+                                (1 - 2e-3)) < 1e-12);
+  }
 }

@@ -88,6 +88,27 @@ namespace mpmcd
     double
     box_height() const;
 
+    /**
+     * Depth of the box (3D): the distance of the front wall from the back
+     * along the back wall's normal.
+     */
+    double
+    box_depth() const;
+
+    /**
+     * The box's cross-section that the top wall presses on: its width in
+     * 2D, width times depth in 3D.
+     */
+    double
+    box_cross_section() const;
+
+    /**
+     * The box's area (2D) or volume (3D): box_cross_section() times
+     * box_height().
+     */
+    double
+    box_volume() const;
+
     /** The box's height at the start (0 without a box). */
     double
     initial_box_height() const;

@@ -222,7 +222,11 @@ namespace mpmcd
      * that holds @p origin): their nearest crossing if its |t| is
      * at most @p guaranteed (which must not exceed the radius of
      * segments_near() less the max-norm distance of @p origin from its
-     * center), otherwise from the whole outline.
+     * center), otherwise from the whole outline in 2D. In 3D, where a
+     * surface has thousands of triangles and a contact query hundreds of
+     * lines, a crossing beyond @p guaranteed is not looked for: the result
+     * is then +infinity (no facet within that distance along the line),
+     * which every caller treats as no contact.
      */
     double
     nearest_crossing(const Point<dim>                &origin,

@@ -176,7 +176,8 @@ namespace mpmcd
 
     /**
      * The indices in Parameters::walls of the box's left, right, bottom and
-     * top walls (empty: no box statistics).
+     * top walls, and in 3D its back and front walls (empty: no box
+     * statistics).
      */
     std::vector<unsigned int> walls;
   };

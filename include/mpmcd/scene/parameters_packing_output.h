@@ -68,7 +68,7 @@ namespace mpmcd
     /** Index in Parameters::walls of #top_wall_name, or invalid. */
     unsigned int top_wall = numbers::invalid_unsigned_int;
     /** The random packing's parameters (used with Source = random). */
-    PackingParameters random;
+    PackingParameters<dim> random;
     /** The entries every disk of the packing takes ('Packing/Grains'). */
     BodyParameters<dim> grains;
   };
