@@ -15,10 +15,11 @@
 // - mpmcd::OutlineSearch<3>: random queries near a sphere and a wrinkled
 //   (non-convex) one, from the facets near the origin and from those kept
 //   in the cylinder, exactly as Outline<3>::nearest_crossing() over the
-//   whole surface; keep_in_strip() keeps every facet a line of the
-//   cylinder crosses.
-// deallog gets what was checked and robust numbers; how many queries needed
-// the whole surface goes to std::cerr.
+//   whole surface where that crossing is within the guaranteed distance,
+//   and +infinity where it is not; keep_in_strip() keeps every facet a
+//   line of the cylinder crosses.
+// deallog gets what was checked and robust numbers; how many queries had no
+// crossing within the guarantee goes to std::cerr.
 
 #include <mpmcd/body/shape.h>
 #include <mpmcd/geometry/outline.h>
@@ -356,7 +357,8 @@ namespace
 
 
   // Random queries from the facets near an origin and from those kept in
-  // the cylinder, against the whole surface, as in 2D: radius 2 h,
+  // the cylinder, against the whole surface: the same crossing where it is
+  // within the guarantee, +infinity beyond it; radius 2 h,
   // guarantee 2 h on the central line and 1.5 h on lines up to 0.5 h off
   // it.
   void
@@ -409,9 +411,13 @@ namespace
             const double fast  = search.nearest_crossing(y, n, near, sure);
             const double fast2 = search.nearest_crossing(y, n, strip, sure);
             ++n_queries;
-            n_full += std::abs(fast) > sure ? 1 : 0;
-            n_agree += same(full, fast) ? 1 : 0;
-            n_strip_agree += same(full, fast2) ? 1 : 0;
+            // Within the guarantee, the nearest crossing of all; beyond it
+            // (3D does not search the whole surface), +infinity.
+            const bool within = std::abs(full) <= sure;
+            n_full += within ? 0 : 1;
+            n_agree += (within ? same(full, fast) : fast == HUGE_VAL) ? 1 : 0;
+            n_strip_agree +=
+              (within ? same(full, fast2) : fast2 == HUGE_VAL) ? 1 : 0;
             // Every facet this line crosses within the guarantee is kept.
             for (unsigned int i = 0; i < surface.n_facets(); ++i)
               if (std::abs(surface.nearest_crossing(y, n, {i})) <= sure)
@@ -431,8 +437,9 @@ namespace
                "500) "
             << (n_lost == 0 && n_crossed > 500 ? "OK" : "FAILED") << std::endl;
     std::cerr << "  " << n_full << " of " << n_queries
-              << " queries searched the whole surface; " << n_crossed
-              << " crossed facets, " << n_lost << " not kept" << std::endl;
+              << " queries found no crossing within the guarantee; "
+              << n_crossed << " crossed facets, " << n_lost << " not kept"
+              << std::endl;
   }
 
 
