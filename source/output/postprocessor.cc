@@ -6,6 +6,7 @@
 #include <mpmcd/contact/contact_solver.h>
 #include <mpmcd/contact/walls.h>
 #include <mpmcd/geometry/overlap.h>
+#include <mpmcd/geometry/overlap_volume.h>
 #include <mpmcd/output/point_output.h>
 #include <mpmcd/output/postprocessor.h>
 #include <mpmcd/time_integration/time_stepper.h>
@@ -597,9 +598,20 @@ namespace mpmcd
     std::vector<double> areas(pairs.size(), 0.);
     for_each_index(pairs.size(), [&](const unsigned int i) {
       if (i % n_ranks == rank)
-        areas[i] =
-          overlap_measure<dim>(bodies.body(pairs[i].first).outline.markers(),
-                               bodies.body(pairs[i].second).outline.markers());
+        {
+          const Outline<dim> &a = bodies.body(pairs[i].first).outline;
+          const Outline<dim> &b = bodies.body(pairs[i].second).outline;
+          // 3D: the volume inside both surfaces, integrated exactly along
+          // columns h/16 apart (second order in their spacing).
+          if constexpr (dim == 3)
+            areas[i] = overlap_volume(a.markers(),
+                                      a.facets(),
+                                      b.markers(),
+                                      b.facets(),
+                                      parameters.grid.cell_size / 16);
+          else
+            areas[i] = overlap_measure<dim>(a.markers(), b.markers());
+        }
     });
     if (n_ranks > 1 && !areas.empty())
       Utilities::MPI::sum(ArrayView<const double>(areas.data(), areas.size()),

@@ -27,10 +27,11 @@ namespace mpmcd
 
   /**
    * The measure of the region covered by the outlines @p a and @p b at
-   * once: in 2D the area of the intersection of the two polygons, in 3D it
-   * would be a volume (not implemented: markers alone do not define a
-   * surface, so a 3D implementation will need the facets as well; for
-   * dim = 3 this function throws ExcNotImplemented).
+   * once: in 2D the area of the intersection of the two polygons. Markers
+   * alone do not define a surface, so for dim = 3 this function throws
+   * ExcNotImplemented: the volume covered by two closed triangulated
+   * surfaces is overlap_volume() (geometry/overlap_volume.h), which takes
+   * their triangles as well.
    *
    * In 2D: zero if either polygon has fewer than three distinct vertices,
    * no area, or if the bounding boxes of the two have no common area
