@@ -388,6 +388,22 @@ namespace mpmcd
         first.assign(n_buckets[0] * n_buckets[1] * n_buckets[2] + 1, 0);
         for (unsigned int i = 0; i < t.size(); ++i)
           for_each_bucket(i, [&](const std::int64_t k) { ++first[k + 1]; });
+        triangle_lowest.resize(t.size());
+        triangle_spheres.resize(t.size());
+        for (unsigned int i = 0; i < t.size(); ++i)
+          {
+            const Point<dim> &a = p[t[i][0]];
+            const Point<dim> &b = p[t[i][1]];
+            const Point<dim> &c = p[t[i][2]];
+            for (unsigned int d = 0; d < dim; ++d)
+              triangle_lowest[i][d] =
+                bucket(std::min({a[d], b[d], c[d]})) - lowest[d];
+            Point<dim> m;
+            for (unsigned int d = 0; d < dim; ++d)
+              m[d] = (a[d] + b[d] + c[d]) / 3;
+            triangle_spheres[i] = {
+              m, std::max({m.distance(a), m.distance(b), m.distance(c)})};
+          }
         for (std::size_t k = 1; k < first.size(); ++k)
           first[k] += first[k - 1];
         bucket_segments.resize(first.back());
@@ -418,19 +434,28 @@ namespace mpmcd
               std::min<std::int64_t>(bucket(center[d] + radius) - lowest[d],
                                      n_buckets[d] - 1);
           }
+        // A triangle is taken from the first bucket of the cube that its
+        // bounding box covers, so each once.
+        const std::size_t start = triangles.size();
         for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz)
           for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
             for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix)
               {
                 const std::int64_t k =
                   ix + n_buckets[0] * (iy + n_buckets[1] * iz);
-                triangles.insert(triangles.end(),
-                                 bucket_segments.begin() + first[k],
-                                 bucket_segments.begin() + first[k + 1]);
+                const std::int64_t here[dim] = {ix, iy, iz};
+                for (unsigned int q = first[k]; q < first[k + 1]; ++q)
+                  {
+                    const unsigned int i          = bucket_segments[q];
+                    bool               first_here = true;
+                    for (unsigned int d = 0; d < dim; ++d)
+                      first_here = first_here && std::max(triangle_lowest[i][d],
+                                                          lo[d]) == here[d];
+                    if (first_here)
+                      triangles.push_back(i);
+                  }
               }
-        std::sort(triangles.begin(), triangles.end());
-        triangles.erase(std::unique(triangles.begin(), triangles.end()),
-                        triangles.end());
+        std::sort(triangles.begin() + start, triangles.end());
       }
   }
 
@@ -444,19 +469,10 @@ namespace mpmcd
     const double               half_width,
     std::vector<unsigned int> &triangles) const
   {
-    const auto  &p    = outline->markers();
-    const auto  &t    = outline->facets();
     unsigned int kept = 0;
     for (const unsigned int i : triangles)
       {
-        const Point<dim> &a = p[t[i][0]];
-        const Point<dim> &b = p[t[i][1]];
-        const Point<dim> &c = p[t[i][2]];
-        Point<dim>        m;
-        for (unsigned int d = 0; d < dim; ++d)
-          m[d] = (a[d] + b[d] + c[d]) / 3;
-        const double r =
-          std::max({m.distance(a), m.distance(b), m.distance(c)});
+        const auto &[m, r]        = triangle_spheres[i];
         const Tensor<1, dim> v    = m - center;
         const Tensor<1, dim> perp = v - (v * direction) * direction;
         // A margin for the crossings add_triangle_crossing() accepts just

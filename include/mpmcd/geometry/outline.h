@@ -279,6 +279,17 @@ namespace mpmcd
      * increasing order.
      */
     std::vector<unsigned int> first, bucket_segments;
+    /**
+     * 3D: the lowest bucket index (relative to lowest) of each triangle's
+     * bounding box in each direction, so that triangles_near() takes each
+     * triangle from one bucket only.
+     */
+    std::vector<std::array<std::int64_t, dim>> triangle_lowest;
+    /**
+     * 3D: the centroid of each triangle and the radius of its bounding
+     * sphere about it (the largest distance to a corner).
+     */
+    std::vector<std::pair<Point<dim>, double>> triangle_spheres;
   };
 } // namespace mpmcd
 
