@@ -177,11 +177,40 @@ namespace mpmcd
     };
     const double pi     = numbers::PI;
     const double theta0 = std::atan2(s2, s1);
-    double       best = theta0, best_distance = 2 * pi;
-    bool         found = false;
     double       along;
-    double       a     = theta0 - pi;
-    double       phi_a = across(a, along);
+
+    // First the secant method from the fixed point's last direction, which
+    // is close to the zero where the fixed point merely converges slowly
+    // (a strongly anisotropic tangential block); accepted if it settles on
+    // an admissible zero within a quarter turn.
+    {
+      double t0 = theta0, t1 = theta0 + 1e-4;
+      double p0 = across(t0, along), p1 = across(t1, along);
+      for (unsigned int k = 0; k < 40 && p1 != p0; ++k)
+        {
+          const double t2 = t1 - p1 * (t1 - t0) / (p1 - p0);
+          t0              = t1;
+          p0              = p1;
+          t1              = t2;
+          p1              = across(t1, along);
+          if (std::abs(t1 - t0) <= 1e-14 * (1 + std::abs(t1)))
+            {
+              if (along <= 0 && fn_root > 0 && std::abs(t1 - theta0) < pi / 2)
+                {
+                  sliding_force(
+                    g, w, r_n, friction, std::cos(t1), std::sin(t1), f, v_t);
+                  return;
+                }
+              break;
+            }
+        }
+    }
+
+    // Otherwise bracketed on 360 angles.
+    double best = theta0, best_distance = 2 * pi;
+    bool   found = false;
+    double a     = theta0 - pi;
+    double phi_a = across(a, along);
     for (unsigned int i = 1; i <= 360; ++i)
       {
         const double b     = theta0 - pi + 2 * pi * i / 360;

@@ -26,8 +26,11 @@ namespace mpmcd
    * cone |f_t| <= mu f_n; otherwise sliding, f_t = mu f_n s with the slip
    * v_t opposite to the unit vector s, found by a fixed-point iteration on
    * s (from the direction the sticking force wanted) and, if that does not
-   * settle within 50 iterations or meets no positive normal force, by
-   * bisection on the angle of s; where no state is admissible (strong
+   * settle within 50 iterations or meets no positive normal force, by the
+   * secant method on the angle of s from the fixed point's last direction
+   * (accepted if it settles, to 1e-14, on an admissible zero within a
+   * quarter turn) and otherwise by bisection on the angle of s bracketed
+   * on 360 angles; where no state is admissible (strong
    * normal-tangential coupling with a large mu), the force is zero, as in
    * 2D. Returns the force (f_n, f_t1, f_t2) in @p f.
    */
