@@ -75,8 +75,10 @@ namespace mpmcd_tests
 
   /**
    * Run the scene file @p filename with @p overrides (plus silenced output
-   * into "run") to its end and return its statistics.
+   * into "run") to its end and return its statistics; @p dim must be the
+   * scene's 'Dimension'.
    */
+  template <int dim = 2>
   inline mpmcd::Statistics
   run_scene(const std::string                               &filename,
             std::vector<std::pair<std::string, std::string>> overrides)
@@ -85,10 +87,10 @@ namespace mpmcd_tests
     overrides.emplace_back("Output/Progress", "false");
     overrides.emplace_back("Output/Timer summary", "false");
     overrides.emplace_back("Output/Interval", "0");
-    ParameterHandler     prm;
-    mpmcd::Parameters<2> parameters;
-    mpmcd::read_parameters<2>(filename, overrides, prm, parameters);
-    mpmcd::Simulator<2> simulator(parameters, prm, MPI_COMM_WORLD);
+    ParameterHandler       prm;
+    mpmcd::Parameters<dim> parameters;
+    mpmcd::read_parameters<dim>(filename, overrides, prm, parameters);
+    mpmcd::Simulator<dim> simulator(parameters, prm, MPI_COMM_WORLD);
     simulator.run();
     return simulator.get_statistics();
   }

@@ -1,6 +1,7 @@
 // A 3D scene ('Dimension = 3') asking for what 3D does not have yet (issue
-// 22): the wall-contact rule 'lines and outline', a rigid body, and a 2D
-// point in a 3D scene are rejected with the parameter's name and the rule;
+// 22): the wall-contact rule 'lines and outline', a rigid body, a 2D
+// point in a 3D scene, a box of four walls and a packing file of disks
+// ('x y r') are rejected with the parameter's name and the rule;
 // the scene without them (with friction at the wall) runs.
 
 #include "error_test.h"
@@ -80,6 +81,24 @@ main(int argc, char **argv)
                      "set Center = 6e-4, 6e-4, 6e-4",
                      "set Center = 6e-4, 6e-4"));
   check_failure(run("point.prm"), {"point.prm", "Center"});
+
+  deallog << "a box of four walls in 3D" << std::endl;
+  write_file("box.prm",
+             replace(scene_3d,
+                     "subsection Output",
+                     "subsection Box\n  set Walls = floor, floor, floor, "
+                     "floor\nend\nsubsection Output"));
+  check_failure(run("box.prm"), {"Box/Walls", "six walls"});
+
+  deallog << "a 2D packing file in a 3D scene" << std::endl;
+  write_file("disks.txt", "# x y r\n6e-4 6e-4 4e-4\n");
+  write_file("packing.prm",
+             replace(scene_3d,
+                     "subsection Output",
+                     "subsection Packing\n  set Source = file\n  set File = "
+                     "disks.txt\nend\nsubsection Output"));
+  check_failure(run("packing.prm"),
+                {"Packing/File", "disks.txt", "line 2", "four numbers"});
 
   deallog << "the 3D scene itself" << std::endl;
   std::filesystem::remove_all("out");
