@@ -5,6 +5,30 @@
 
 namespace mpmcd
 {
+  namespace
+  {
+    /**
+     * The distance of the box wall of index @p k + 1 in 'Box/Walls' from
+     * that of index @p k, along the latter's normal: the box's width
+     * (k = 0), height (k = 2) or depth (k = 4).
+     */
+    template <int dim>
+    double
+    box_extent(const Parameters<dim>             &parameters,
+               const std::vector<WallState<dim>> &states,
+               const unsigned int                 k)
+    {
+      Assert(parameters.box.walls.size() == 2 * dim && k + 1 < 2 * dim,
+             ExcInternalError());
+      const unsigned int first  = parameters.box.walls[k];
+      const unsigned int second = parameters.box.walls[k + 1];
+      return (states[second].point - states[first].point) *
+             parameters.walls[first].normal;
+    }
+  } // namespace
+
+
+
   template <int dim>
   Walls<dim>::Walls(const Parameters<dim> &parameters)
     : parameters(parameters)
@@ -116,11 +140,7 @@ namespace mpmcd
   double
   Walls<dim>::box_width() const
   {
-    Assert(parameters.box.walls.size() == 2 * dim, ExcInternalError());
-    const unsigned int left  = parameters.box.walls[0];
-    const unsigned int right = parameters.box.walls[1];
-    return (states[right].point - states[left].point) *
-           parameters.walls[left].normal;
+    return box_extent(parameters, states, 0);
   }
 
 
@@ -129,11 +149,7 @@ namespace mpmcd
   double
   Walls<dim>::box_height() const
   {
-    Assert(parameters.box.walls.size() == 2 * dim, ExcInternalError());
-    const unsigned int bottom = parameters.box.walls[2];
-    const unsigned int top    = parameters.box.walls[3];
-    return (states[top].point - states[bottom].point) *
-           parameters.walls[bottom].normal;
+    return box_extent(parameters, states, 2);
   }
 
 
@@ -142,12 +158,7 @@ namespace mpmcd
   double
   Walls<dim>::box_depth() const
   {
-    Assert(parameters.box.walls.size() == 2 * dim, ExcInternalError());
-    AssertThrow(dim == 3, ExcInternalError());
-    const unsigned int back  = parameters.box.walls[4];
-    const unsigned int front = parameters.box.walls[5];
-    return (states[front].point - states[back].point) *
-           parameters.walls[back].normal;
+    return box_extent(parameters, states, 4);
   }
 
 
