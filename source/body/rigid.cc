@@ -11,17 +11,99 @@ namespace mpmcd
 {
   namespace
   {
+    template <int dim>
+    using Rotation = Tensor<1, RigidBodyState<dim>::n_rotations>;
+
     /**
-     * The arm x - X of a node or marker about the centre of mass, turned by
-     * +90 degrees: e_z x r, the nodal motion of a unit rotation.
+     * The nodal motion omega x r of the rotation @p omega at the arm @p r
+     * (x - X about the centre of mass); in 2D omega is about z.
      */
     template <int dim>
     Tensor<1, dim>
-    rotation_mode(const Tensor<1, dim> &r)
+    turn(const Rotation<dim> &omega, const Tensor<1, dim> &r)
     {
-      Tensor<1, dim> t;
-      t[0] = -r[1];
-      t[1] = r[0];
+      if constexpr (dim == 2)
+        {
+          Tensor<1, dim> t;
+          t[0] = omega[0] * -r[1];
+          t[1] = omega[0] * r[0];
+          return t;
+        }
+      else
+        return cross_product_3d(omega, r);
+    }
+
+    /** The moment r x f of the force @p f at the arm @p r. */
+    template <int dim>
+    Rotation<dim>
+    moment(const Tensor<1, dim> &r, const Tensor<1, dim> &f)
+    {
+      if constexpr (dim == 2)
+        {
+          Rotation<dim> m;
+          m[0] = r[0] * f[1] - r[1] * f[0];
+          return m;
+        }
+      else
+        return cross_product_3d(r, f);
+    }
+
+    /** The inverse inertia applied to the moment @p m: I^-1 m. */
+    template <int dim>
+    Rotation<dim>
+    inertia_solve(const RigidBodyState<dim> &state, const Rotation<dim> &m)
+    {
+      if constexpr (dim == 2)
+        {
+          Rotation<dim> w;
+          w[0] = m[0] / state.inertia[0][0];
+          return w;
+        }
+      else
+        return invert(state.inertia) * m;
+    }
+
+    /** The rotation matrix of the rotation vector @p theta (Rodrigues). */
+    template <int dim>
+    Tensor<2, dim>
+    rotation_matrix(const Rotation<dim> &theta)
+    {
+      Tensor<2, dim> R;
+      if constexpr (dim == 2)
+        {
+          const double c = std::cos(theta[0]), s = std::sin(theta[0]);
+          R[0][0] = c;
+          R[0][1] = -s;
+          R[1][0] = s;
+          R[1][1] = c;
+        }
+      else
+        {
+          const double angle = theta.norm();
+          R                  = unit_symmetric_tensor<dim>();
+          if (angle == 0)
+            return R;
+          const Tensor<1, dim> axis = theta / angle;
+          Tensor<2, dim>       K;
+          K[0][1] = -axis[2];
+          K[0][2] = axis[1];
+          K[1][0] = axis[2];
+          K[1][2] = -axis[0];
+          K[2][0] = -axis[1];
+          K[2][1] = axis[0];
+          R += std::sin(angle) * K + (1 - std::cos(angle)) * (K * K);
+        }
+      return R;
+    }
+
+    /** Copy the rigid coordinates [from, from + n) of @p q into a vector. */
+    template <int n>
+    Tensor<1, n>
+    coordinates(const Vector<double> &q, const unsigned int from)
+    {
+      Tensor<1, n> t;
+      for (unsigned int i = 0; i < n; ++i)
+        t[i] = q[from + i];
       return t;
     }
   } // namespace
@@ -50,12 +132,11 @@ namespace mpmcd
       any = any || is_rigid(b);
     if (!any)
       return;
-    AssertThrow(dim == 2,
-                ExcMessage("Rigid bodies are implemented in 2D only."));
 
-    // Per body: m, m x, m y, m (x^2 + y^2), with
-    // 'Solver/Reproducible sums' in exact sums.
-    TermSum terms(4 * nb, parameters.solver.reproducible_sums);
+    // Per body: m, then m x, then in 2D m |x|^2 and in 3D m x (x) x about
+    // the centre (a second pass), with 'Solver/Reproducible sums' exact.
+    const unsigned int n_first = (dim == 2 ? 4 : 1 + dim);
+    TermSum            terms(n_first * nb, parameters.solver.reproducible_sums);
     for (const auto &particle : particle_handler)
       {
         const auto         props = particle.get_properties();
@@ -64,10 +145,11 @@ namespace mpmcd
           continue;
         const double     m = props[P::mass];
         const Point<dim> x = particle.get_location();
-        terms.add(4 * b, m);
-        terms.add(4 * b + 1, m * x[0]);
-        terms.add(4 * b + 2, m * x[1]);
-        terms.add(4 * b + 3, m * x.norm_square());
+        terms.add(n_first * b, m);
+        for (unsigned int d = 0; d < dim; ++d)
+          terms.add(n_first * b + 1 + d, m * x[d]);
+        if (dim == 2)
+          terms.add(n_first * b + 3, m * x.norm_square());
       }
     std::vector<double> sums;
     terms.sum_over_ranks(mpi_communicator, sums);
@@ -75,19 +157,66 @@ namespace mpmcd
       if (is_rigid(b))
         {
           RigidBodyState<dim> &state = bodies[b].rigid_state;
-          state.mass                 = sums[4 * b];
+          state.mass                 = sums[n_first * b];
           AssertThrow(state.mass > 0, ExcInternalError());
-          state.center[0] = sums[4 * b + 1] / state.mass;
-          state.center[1] = sums[4 * b + 2] / state.mass;
-          state.inertia =
-            sums[4 * b + 3] - state.mass * state.center.norm_square();
-          // One point has no inertia of its own: that of its cell's square.
-          if (state.inertia <= 0)
-            state.inertia = state.mass * parameters.grid.cell_size *
-                            parameters.grid.cell_size / 6;
-          state.velocity         = parameters.bodies[b].velocity;
-          state.angular_velocity = parameters.bodies[b].angular_velocity;
-          state.acceleration     = parameters.physics.gravity_at(0);
+          for (unsigned int d = 0; d < dim; ++d)
+            state.center[d] = sums[n_first * b + 1 + d] / state.mass;
+          if constexpr (dim == 2)
+            state.inertia[0][0] =
+              sums[n_first * b + 3] - state.mass * state.center.norm_square();
+          state.velocity = parameters.bodies[b].velocity;
+          state.angular_velocity[RigidBodyState<dim>::n_rotations - 1] =
+            parameters.bodies[b].angular_velocity;
+          state.acceleration = parameters.physics.gravity_at(0);
+        }
+
+    if constexpr (dim == 3)
+      {
+        // I = sum m (|r|^2 1 - r (x) r) about the centre.
+        TermSum second(6 * nb, parameters.solver.reproducible_sums);
+        for (const auto &particle : particle_handler)
+          {
+            const auto         props = particle.get_properties();
+            const unsigned int b = static_cast<unsigned int>(props[P::body_id]);
+            if (!is_rigid(b))
+              continue;
+            const double         m = props[P::mass];
+            const Tensor<1, dim> r =
+              particle.get_location() - bodies[b].rigid_state.center;
+            unsigned int i = 0;
+            for (unsigned int d = 0; d < dim; ++d)
+              for (unsigned int e = d; e < dim; ++e, ++i)
+                second.add(6 * b + i, m * r[d] * r[e]);
+          }
+        second.sum_over_ranks(mpi_communicator, sums);
+        for (unsigned int b = 0; b < nb; ++b)
+          if (is_rigid(b))
+            {
+              SymmetricTensor<2, dim> S;
+              unsigned int            i = 0;
+              for (unsigned int d = 0; d < dim; ++d)
+                for (unsigned int e = d; e < dim; ++e, ++i)
+                  S[d][e] = sums[6 * b + i];
+              bodies[b].rigid_state.inertia =
+                Tensor<2, dim>(trace(S) * unit_symmetric_tensor<dim>() - S);
+            }
+      }
+
+    // Points on a line or at one place have no inertia of their own about
+    // it: add that of each point's cell cube.
+    for (unsigned int b = 0; b < nb; ++b)
+      if (is_rigid(b))
+        {
+          RigidBodyState<dim>   &state = bodies[b].rigid_state;
+          constexpr unsigned int n     = RigidBodyState<dim>::n_rotations;
+          if (determinant(state.inertia) <= 0)
+            {
+              if constexpr (dim == 2)
+                state.inertia = Tensor<2, n>();
+              state.inertia += state.mass * parameters.grid.cell_size *
+                               parameters.grid.cell_size / 6 *
+                               Tensor<2, n>(unit_symmetric_tensor<n>());
+            }
         }
   }
 
@@ -97,6 +226,8 @@ namespace mpmcd
   void
   BodySystem<dim>::set_rigid_nodal_fields()
   {
+    constexpr unsigned int n_rot = RigidBodyState<dim>::n_rotations;
+    constexpr unsigned int n_q   = RigidBodyState<dim>::n_coordinates;
     for (unsigned int b = 0; b < bodies.size(); ++b)
       {
         if (!is_rigid(b))
@@ -104,32 +235,46 @@ namespace mpmcd
         BodyField<dim>      &field = bodies[b].field;
         RigidBodyState<dim> &state = bodies[b].rigid_state;
 
-        // sum_k m_k B_k^T B_k with B_k = [e_x, e_y, e_z x r_k].
-        FullMatrix<double> gram(3, 3);
+        // sum_k m_k B_k^T B_k with B_k = [e_x, e_y, (e_z), e_j x r_k].
+        FullMatrix<double> gram(n_q, n_q);
         for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
           {
             const double         m = field.mass[k * dim];
             const Tensor<1, dim> r =
               grid.node_location(field.dofs.global_node(k)) - state.center;
-            gram(0, 0) += m;
-            gram(1, 1) += m;
-            gram(0, 2) -= m * r[1];
-            gram(1, 2) += m * r[0];
-            gram(2, 2) += m * r.norm_square();
+            std::array<Tensor<1, dim>, n_rot> modes;
+            for (unsigned int j = 0; j < n_rot; ++j)
+              {
+                Rotation<dim> e;
+                e[j]     = 1;
+                modes[j] = turn<dim>(e, r);
+              }
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                gram(d, d) += m;
+                for (unsigned int j = 0; j < n_rot; ++j)
+                  gram(d, dim + j) += m * modes[j][d];
+              }
+            for (unsigned int j = 0; j < n_rot; ++j)
+              for (unsigned int l = j; l < n_rot; ++l)
+                gram(dim + j, dim + l) += m * (modes[j] * modes[l]);
           }
-        gram(2, 0) = gram(0, 2);
-        gram(2, 1) = gram(1, 2);
-        state.nodal_gram_inverse.reinit(3, 3);
+        for (unsigned int i = 0; i < n_q; ++i)
+          for (unsigned int j = 0; j < i; ++j)
+            gram(i, j) = gram(j, i);
+        state.nodal_gram_inverse.reinit(n_q, n_q);
         state.nodal_gram_inverse.invert(gram);
 
-        Vector<double> q(3);
-        q[0] = state.velocity[0];
-        q[1] = state.velocity[1];
-        q[2] = state.angular_velocity;
+        Vector<double> q(n_q);
+        for (unsigned int d = 0; d < dim; ++d)
+          q[d] = state.velocity[d];
+        for (unsigned int j = 0; j < n_rot; ++j)
+          q[dim + j] = state.angular_velocity[j];
         rigid_to_nodes(b, q, field.velocity);
-        q[0] = state.acceleration[0];
-        q[1] = state.acceleration[1];
-        q[2] = state.angular_acceleration;
+        for (unsigned int d = 0; d < dim; ++d)
+          q[d] = state.acceleration[d];
+        for (unsigned int j = 0; j < n_rot; ++j)
+          q[dim + j] = state.angular_acceleration[j];
         rigid_to_nodes(b, q, field.acceleration);
       }
   }
@@ -142,14 +287,20 @@ namespace mpmcd
                                    const Vector<double> &f) const
   {
     const BodyField<dim> &field = bodies[b].field;
-    Vector<double>        R(3);
+    Vector<double>        R(RigidBodyState<dim>::n_coordinates);
     for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
       {
         const Tensor<1, dim> r = grid.node_location(field.dofs.global_node(k)) -
                                  bodies[b].rigid_state.center;
-        R[0] += f[k * dim];
-        R[1] += f[k * dim + 1];
-        R[2] += r[0] * f[k * dim + 1] - r[1] * f[k * dim];
+        Tensor<1, dim> fk;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            fk[d] = f[k * dim + d];
+            R[d] += fk[d];
+          }
+        const Rotation<dim> M = moment(r, fk);
+        for (unsigned int j = 0; j < M.dimension; ++j)
+          R[dim + j] += M[j];
       }
     return R;
   }
@@ -163,14 +314,16 @@ namespace mpmcd
                                   Vector<double>       &nodal) const
   {
     const BodyField<dim> &field = bodies[b].field;
+    const Rotation<dim>   theta = coordinates<Rotation<dim>::dimension>(q, dim);
     nodal.reinit(field.dofs.n_dofs());
     for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
       {
         const Tensor<1, dim> t =
-          rotation_mode<dim>(grid.node_location(field.dofs.global_node(k)) -
-                             bodies[b].rigid_state.center);
-        nodal[k * dim]     = q[0] + q[2] * t[0];
-        nodal[k * dim + 1] = q[1] + q[2] * t[1];
+          turn<dim>(theta,
+                    grid.node_location(field.dofs.global_node(k)) -
+                      bodies[b].rigid_state.center);
+        for (unsigned int d = 0; d < dim; ++d)
+          nodal[k * dim + d] = q[d] + t[d];
       }
   }
 
@@ -182,15 +335,22 @@ namespace mpmcd
                                     const Vector<double> &u) const
   {
     const BodyField<dim> &field = bodies[b].field;
-    Vector<double>        rhs(3), q(3);
+    Vector<double>        rhs(RigidBodyState<dim>::n_coordinates),
+      q(RigidBodyState<dim>::n_coordinates);
     for (unsigned int k = 0; k < field.dofs.n_nodes(); ++k)
       {
         const double         m = field.mass[k * dim];
         const Tensor<1, dim> r = grid.node_location(field.dofs.global_node(k)) -
                                  bodies[b].rigid_state.center;
-        rhs[0] += m * u[k * dim];
-        rhs[1] += m * u[k * dim + 1];
-        rhs[2] += m * (r[0] * u[k * dim + 1] - r[1] * u[k * dim]);
+        Tensor<1, dim> uk;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            uk[d] = u[k * dim + d];
+            rhs[d] += m * uk[d];
+          }
+        const Rotation<dim> M = moment(r, uk);
+        for (unsigned int j = 0; j < M.dimension; ++j)
+          rhs[dim + j] += m * M[j];
       }
     bodies[b].rigid_state.nodal_gram_inverse.vmult(q, rhs);
     return q;
@@ -200,8 +360,34 @@ namespace mpmcd
 
   template <int dim>
   void
+  BodySystem<dim>::rigid_solve(const unsigned int    b,
+                               const Vector<double> &f,
+                               Vector<double>       &x) const
+  {
+    const double               dt    = clock.step_size();
+    const RigidBodyState<dim> &state = bodies[b].rigid_state;
+    Vector<double>             q     = rigid_resultant(b, f);
+    for (unsigned int d = 0; d < dim; ++d)
+      q[d] *= Newmark::inverse_mass_tangent(dt, state.mass);
+    if constexpr (dim == 2)
+      q[2] *= Newmark::inverse_mass_tangent(dt, state.inertia[0][0]);
+    else
+      {
+        const Rotation<dim> w = Newmark::inverse_mass_tangent(dt, 1.) *
+                                inertia_solve(state, coordinates<dim>(q, dim));
+        for (unsigned int j = 0; j < dim; ++j)
+          q[dim + j] = w[j];
+      }
+    rigid_to_nodes(b, q, x);
+  }
+
+
+
+  template <int dim>
+  void
   BodySystem<dim>::assemble_rigid_residual(const unsigned int b)
   {
+    constexpr unsigned int     n_rot = RigidBodyState<dim>::n_rotations;
     const double               dt    = clock.step_size();
     const double               time  = clock.time();
     BodyField<dim>            &field = bodies[b].field;
@@ -210,7 +396,7 @@ namespace mpmcd
     const Tensor<1, dim>       g     = parameters.physics.gravity_at(time + dt);
 
     // The trapezoidal rule's end accelerations and the generalised residual.
-    Vector<double> R(3);
+    Vector<double> R(RigidBodyState<dim>::n_coordinates);
     for (unsigned int d = 0; d < dim; ++d)
       {
         const double a = Newmark::end_acceleration(dt,
@@ -219,14 +405,27 @@ namespace mpmcd
                                                    state.acceleration[d]);
         R[d]           = state.mass * (g[d] - a);
       }
-    const double alpha = Newmark::end_acceleration(dt,
-                                                   q[2],
-                                                   state.angular_velocity,
-                                                   state.angular_acceleration);
-    R[2]               = -state.inertia * alpha;
+    Rotation<dim> alpha;
+    for (unsigned int j = 0; j < n_rot; ++j)
+      alpha[j] = Newmark::end_acceleration(dt,
+                                           q[dim + j],
+                                           state.angular_velocity[j],
+                                           state.angular_acceleration[j]);
+    if constexpr (dim == 2)
+      R[2] = -state.inertia[0][0] * alpha[0];
+    else
+      {
+        // Euler's equations, I alpha + omega x I omega = M, with the
+        // gyroscopic moment of the step's start.
+        const Tensor<1, dim> L = state.inertia * state.angular_velocity;
+        const Tensor<1, dim> M = -(state.inertia * alpha) -
+                                 cross_product_3d(state.angular_velocity, L);
+        for (unsigned int j = 0; j < dim; ++j)
+          R[dim + j] = M[j];
+      }
 
     // Spread as r_k = m_k B_k G^-1 R, so that B^T r = R.
-    Vector<double> y(3);
+    Vector<double> y(RigidBodyState<dim>::n_coordinates);
     state.nodal_gram_inverse.vmult(y, R);
     rigid_to_nodes(b, y, field.residual);
     for (unsigned int i = 0; i < field.residual.size(); ++i)
@@ -257,13 +456,10 @@ namespace mpmcd
         on_body[b].emplace_back(c, sign, arm);
       });
 
-    const auto cross = [](const Tensor<1, dim> &r, const Tensor<1, dim> &d) {
-      return r[0] * d[1] - r[1] * d[0];
-    };
     for (unsigned int b = 0; b < bodies.size(); ++b)
       {
-        const double m = bodies[b].rigid_state.mass,
-                     I = bodies[b].rigid_state.inertia;
+        const RigidBodyState<dim> &state = bodies[b].rigid_state;
+        const double               m     = state.mass;
         for (const auto &[c, s, r] : on_body[b])
           for (const auto &[c2, s2, r2] : on_body[b])
             for (unsigned int i = 0; i < dim; ++i)
@@ -274,8 +470,15 @@ namespace mpmcd
                     continue;
                   const Tensor<1, dim> &d  = contacts[c].direction(i);
                   const Tensor<1, dim> &d2 = contacts[c2].direction(i2);
+                  const Rotation<dim>   M  = moment(r, d);
+                  const Rotation<dim>   M2 = moment(r2, d2);
+                  double                turning;
+                  if constexpr (dim == 2)
+                    turning = M[0] * M2[0] / state.inertia[0][0];
+                  else
+                    turning = M * inertia_solve(state, M2);
                   W(dim * c + i, dim * c2 + i2) +=
-                    s * s2 * ((d * d2) / m + cross(r, d) * cross(r2, d2) / I);
+                    s * s2 * ((d * d2) / m + turning);
                 }
       }
   }
@@ -296,12 +499,16 @@ namespace mpmcd
         Vector<double>       nodal;
         contacts.nodal_forces(b, field.dofs.n_dofs(), impulses, nodal);
         Vector<double> dq = rigid_resultant(b, nodal);
-        dq[0] /= state.mass;
-        dq[1] /= state.mass;
-        dq[2] /= state.inertia;
-        state.velocity[0] += dq[0];
-        state.velocity[1] += dq[1];
-        state.angular_velocity += dq[2];
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            dq[d] /= state.mass;
+            state.velocity[d] += dq[d];
+          }
+        const Rotation<dim> dw =
+          inertia_solve(state, coordinates<Rotation<dim>::dimension>(dq, dim));
+        for (unsigned int j = 0; j < dw.dimension; ++j)
+          dq[dim + j] = dw[j];
+        state.angular_velocity += dw;
         rigid_to_nodes(b, dq, field.impulse_velocity);
         field.velocity += field.impulse_velocity;
       }
@@ -313,13 +520,14 @@ namespace mpmcd
   void
   BodySystem<dim>::rigid_grid_to_particles()
   {
-    const double dt       = clock.step_size();
-    using P               = PointProperty<dim>;
-    const unsigned int nb = bodies.size();
+    constexpr unsigned int n_rot = RigidBodyState<dim>::n_rotations;
+    const double           dt    = clock.step_size();
+    using P                      = PointProperty<dim>;
+    const unsigned int nb        = bodies.size();
 
-    // Each rigid body's step: translation U, rotation theta, new rates.
+    // Each rigid body's step: translation U, rotation matrix, new rates.
     std::vector<Tensor<1, dim>> U(nb);
-    std::vector<double>         theta(nb, 0.);
+    std::vector<Tensor<2, dim>> rotation(nb);
     for (unsigned int b = 0; b < nb; ++b)
       {
         if (!is_rigid(b))
@@ -338,21 +546,28 @@ namespace mpmcd
               Newmark::end_velocity(dt, q[d], state.velocity[d]);
             state.acceleration[d] = a;
           }
-        theta[b]           = q[2];
-        const double alpha = Newmark::end_acceleration(
-          dt, q[2], state.angular_velocity, state.angular_acceleration);
-        state.angular_velocity =
-          Newmark::end_velocity(dt, q[2], state.angular_velocity);
-        state.angular_acceleration = alpha;
+        Rotation<dim> theta;
+        for (unsigned int j = 0; j < n_rot; ++j)
+          {
+            theta[j] = q[dim + j];
+            const double alpha =
+              Newmark::end_acceleration(dt,
+                                        q[dim + j],
+                                        state.angular_velocity[j],
+                                        state.angular_acceleration[j]);
+            state.angular_velocity[j] =
+              Newmark::end_velocity(dt, q[dim + j], state.angular_velocity[j]);
+            state.angular_acceleration[j] = alpha;
+          }
+        rotation[b] = rotation_matrix<dim>(theta);
+        if constexpr (dim == 3)
+          state.inertia = rotation[b] * state.inertia * transpose(rotation[b]);
       }
 
-    // The rigid map x -> X + U + R(theta) (x - X), exact in the rotation.
+    // The rigid map x -> X + U + R (x - X), exact in the rotation.
     const auto move = [&](const unsigned int b, const Point<dim> &x) {
-      const double         c = std::cos(theta[b]), s = std::sin(theta[b]);
-      const Tensor<1, dim> r = x - bodies[b].rigid_state.center;
-      Tensor<1, dim>       turned;
-      turned[0] = c * r[0] - s * r[1];
-      turned[1] = s * r[0] + c * r[1];
+      const Tensor<1, dim> turned =
+        rotation[b] * (x - bodies[b].rigid_state.center);
       return std::make_pair(bodies[b].rigid_state.center + U[b] + turned,
                             turned);
     };
@@ -365,26 +580,24 @@ namespace mpmcd
           continue;
         const RigidBodyState<dim> &state = bodies[b].rigid_state;
         const auto [x, r]                = move(b, particle.get_location());
-        const Tensor<1, dim> t           = rotation_mode<dim>(r);
-        const double         omega       = state.angular_velocity;
-        const double         c           = std::cos(theta[b]);
-        const double         s           = std::sin(theta[b]);
-        Tensor<2, dim>       rotation;
-        rotation[0][0] = c;
-        rotation[0][1] = -s;
-        rotation[1][0] = s;
-        rotation[1][1] = c;
+        const Tensor<1, dim> v           = turn<dim>(state.angular_velocity, r);
+        const Tensor<1, dim> a = turn<dim>(state.angular_acceleration, r);
+        Tensor<1, dim>       centripetal;
+        if constexpr (dim == 2)
+          centripetal =
+            -(state.angular_velocity[0] * state.angular_velocity[0]) * r;
+        else
+          centripetal = cross_product_3d(state.angular_velocity, v);
         Tensor<2, dim> F;
         for (unsigned int d = 0; d < dim; ++d)
           for (unsigned int e = 0; e < dim; ++e)
             F[d][e] = props[P::deformation_gradient + d * dim + e];
-        F = rotation * F;
+        F = rotation[b] * F;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            props[P::velocity + d]     = state.velocity[d] + omega * t[d];
-            props[P::acceleration + d] = state.acceleration[d] +
-                                         state.angular_acceleration * t[d] -
-                                         omega * omega * r[d];
+            props[P::velocity + d] = state.velocity[d] + v[d];
+            props[P::acceleration + d] =
+              state.acceleration[d] + a[d] + centripetal[d];
             for (unsigned int e = 0; e < dim; ++e)
               props[P::deformation_gradient + d * dim + e] = F[d][e];
           }

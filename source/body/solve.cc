@@ -29,7 +29,6 @@ namespace mpmcd
                                 const Vector<double> &f,
                                 Vector<double>       &x) const
   {
-    const double          dt    = clock.step_size();
     const BodyField<dim> &field = bodies[b].field;
     Assert(field.factorised, ExcInternalError());
     x.reinit(f.size());
@@ -37,13 +36,7 @@ namespace mpmcd
       return;
     if (is_rigid(b))
       {
-        // K = 4/dt^2 M on the three rigid coordinates.
-        Vector<double> q = rigid_resultant(b, f);
-        q[0] *= Newmark::inverse_mass_tangent(dt, bodies[b].rigid_state.mass);
-        q[1] *= Newmark::inverse_mass_tangent(dt, bodies[b].rigid_state.mass);
-        q[2] *=
-          Newmark::inverse_mass_tangent(dt, bodies[b].rigid_state.inertia);
-        rigid_to_nodes(b, q, x);
+        rigid_solve(b, f, x);
         return;
       }
     if (bodies[b].owner != this_rank)

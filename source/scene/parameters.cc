@@ -279,11 +279,6 @@ namespace mpmcd
                 "Parameter 'Contact/Wall contacts': with 'Dimension' = 3 "
                 "only 'outline', and 'grid lines' with 'Wall points per "
                 "cell' = 1, are implemented.");
-        for (unsigned int b = 0; b < bodies.size(); ++b)
-          require(!bodies[b].rigid,
-                  body_name(b) +
-                    ": rigid bodies are implemented in 2D only; with "
-                    "'Dimension' = 3 make it deformable.");
       }
 
     // 'Output' last: its rule is checked after those of 'Load balance'.

@@ -84,7 +84,8 @@ namespace mpmcd
       "false",
       Patterns::Bool(),
       "Whether the body moves as a rigid body: three degrees of freedom in "
-      "2D (the paper's limit of frozen internal degrees of freedom, plain "
+      "2D, six in 3D (the translation and the rotation vector; Euler's "
+      "equations with the inertia tensor of the points) (the paper's limit of frozen internal degrees of freedom, plain "
       "Contact Dynamics), through the same contact solver; its material "
       "is not used. Its points carry its mass and give the contact "
       "normals.",

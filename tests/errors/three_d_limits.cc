@@ -1,6 +1,6 @@
 // A 3D scene ('Dimension = 3') asking for what 3D does not have yet (issue
-// 22): the wall-contact rule 'lines and outline', a rigid body, a 2D
-// point in a 3D scene, a box of four walls and a packing file of disks
+// 22): the wall-contact rule 'lines and outline', a 2D point in a 3D
+// scene, a box of four walls and a packing file of disks
 // ('x y r') are rejected with the parameter's name and the rule;
 // the scene without them (with friction at the wall) runs.
 
@@ -67,13 +67,6 @@ main(int argc, char **argv)
   check_failure(run("outline.prm"), {"Contact/Wall contacts", "grid lines"});
   mpmcd_tests::check("output directory untouched",
                      marked_directory_intact("out"));
-
-  deallog << "a rigid body in 3D" << std::endl;
-  write_file("rigid.prm",
-             replace(scene_3d,
-                     "set Radius = 4e-4",
-                     "set Radius = 4e-4\n    set Rigid  = true"));
-  check_failure(run("rigid.prm"), {"Body 0", "rigid", "2D only"});
 
   deallog << "a 2D point in a 3D scene" << std::endl;
   write_file("point.prm",

@@ -301,7 +301,7 @@ main(int argc, char **argv)
             grid.node_location(field.dofs.global_node(i / dim)) - state.center;
           const double expected =
             2 / dt * dt * dt / 4 *
-            (1 / state.mass + r[1] * r[1] / state.inertia);
+            (1 / state.mass + r[1] * r[1] / state.inertia[0][0]);
           check("rigid body: r(f) . f = dt/2 (1/m + r_y^2/I) for a unit "
                 "x-force (1e-12 relative)",
                 relative_difference(s1, expected) < 1e-12);

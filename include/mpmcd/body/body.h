@@ -107,33 +107,42 @@ namespace mpmcd
 
 
   /**
-   * The state of a rigid body ('Bodies/Body k/Rigid'): in 2D three degrees
-   * of freedom, the centre of mass and the rotation about it, with their
-   * rates, replicated on every rank. Its nodal field holds the rigid motion
-   * at the nodes, u_k = U + theta e_z x (x_k - X), so that the contact
-   * operators see it like any other body.
+   * The state of a rigid body ('Bodies/Body k/Rigid'): the centre of mass
+   * and the rotation about it, with their rates, replicated on every rank;
+   * three degrees of freedom in 2D (the rotation about z), six in 3D (the
+   * rotation vector). Its nodal field holds the rigid motion at the nodes,
+   * u_k = U + theta x (x_k - X), so that the contact operators see it like
+   * any other body.
    */
   template <int dim>
   struct RigidBodyState
   {
+    /** Components of a rotation: 1 in 2D (about z), 3 in 3D. */
+    static constexpr unsigned int n_rotations = (dim == 2 ? 1 : 3);
+    /** The rigid coordinates: dim translations, then the rotations. */
+    static constexpr unsigned int n_coordinates = dim + n_rotations;
+
     /** Mass of the body's points. */
     double mass = 0;
-    /** Moment of inertia of the points about the centre of mass. */
-    double inertia = 0;
+    /**
+     * Inertia tensor of the points about the centre of mass, in the body's
+     * orientation at the start of the step (in 2D the polar moment).
+     */
+    Tensor<2, n_rotations> inertia;
     /** Centre of mass at the start of the step. */
     Point<dim> center;
     /** Velocity of the centre of mass. */
     Tensor<1, dim> velocity;
     /** Angular velocity. */
-    double angular_velocity = 0;
+    Tensor<1, n_rotations> angular_velocity;
     /** Acceleration of the centre of mass. */
     Tensor<1, dim> acceleration;
     /** Angular acceleration. */
-    double angular_acceleration = 0;
+    Tensor<1, n_rotations> angular_acceleration;
     /**
      * Inverse of sum_k m_k B_k^T B_k over the body's nodes, B_k the rigid
      * modes at node k: it maps nodal vectors in the range of the modes back
-     * to the three rigid coordinates.
+     * to the rigid coordinates.
      */
     FullMatrix<double> nodal_gram_inverse;
 

@@ -523,6 +523,15 @@ namespace mpmcd
     Vector<double>
     rigid_from_nodes(const unsigned int b, const Vector<double> &u) const;
 
+    /**
+     * The solve x = K^-1 f of rigid body @p b with K = 4/dt^2 M on its rigid
+     * coordinates (the mass, and the inertia tensor for the rotations).
+     */
+    void
+    rigid_solve(const unsigned int    b,
+                const Vector<double> &f,
+                Vector<double>       &x) const;
+
     /** The residual of rigid body @p b at the current displacement. */
     void
     assemble_rigid_residual(const unsigned int b);
