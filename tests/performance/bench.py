@@ -6,7 +6,7 @@ Usage:
       [--exe PATH] [--reuse] [--timeout SECONDS]
 
 BENCHMARK is any of hertz, rolling, compaction, cost, needs, adaptive,
-scaling, growth, reproducible, plates, factorisation
+scaling, growth, reproducible, plates, factorisation, three_d
 (default: all,
 in this order; scaling runs on 1 and 2 MPI ranks). Each runs mpmcd on a scene of prm/ with --set overrides, one run at
 a time, into build/bench/<benchmark>/<run>/, and then writes
@@ -43,13 +43,14 @@ import bench_growth  # noqa: E402
 import bench_reproducible  # noqa: E402
 import bench_plates  # noqa: E402
 import bench_factorisation  # noqa: E402
+import bench_three_d  # noqa: E402
 
 BENCHMARKS = {m.NAME: m for m in (bench_hertz, bench_rolling,
                                   bench_compaction, bench_cost,
                                   bench_needs, bench_adaptive, bench_scaling,
                                   bench_growth,
                                   bench_reproducible, bench_plates,
-                                  bench_factorisation)}
+                                  bench_factorisation, bench_three_d)}
 
 
 class Context:
