@@ -10,7 +10,9 @@
 //    the ball rigid, 10 ms at 0.1 ms steps: s = x / (g t^2 sin theta)
 //    within 1% of 5/14, omega R / v within 2% of 1 (t >= 2 ms), no lift
 //    beyond 1e-3 R, the friction impulse equal to the weight's along the
-//    slope less the momentum (1e-9);
+//    slope less the momentum (1e-9); stopped after 50 steps with a
+//    checkpoint and resumed (exact sums), the same bits as in one piece
+//    (on two ranks: the checkpoint of two ranks resumed on two);
 //  * two balls colliding obliquely (centres 0.4 R apart across the motion)
 //    with mu = 0.5 at 1 m/s each: momentum conserved to 1e-12 of m v0, the
 //    energy never above its start, the angular momentum about the origin,
@@ -192,6 +194,62 @@ end
   }
 
 
+  // The rigid rolling ball in one piece, and stopped after 50 steps with a
+  // checkpoint and resumed, with exact sums.
+  void
+  test_restart()
+  {
+    deallog << "the rigid rolling ball, checkpoint after 50 steps and resumed"
+            << std::endl;
+    const auto read = [](const std::string      &directory,
+                         const std::string      &interval,
+                         ParameterHandler       &prm,
+                         mpmcd::Parameters<dim> &parameters) {
+      mpmcd::read_parameters<dim>(SOURCE_DIR "/../../prm/rolling-3d.prm",
+                                  {{"Grid/Cell size", "1e-4"},
+                                   {"Time/Time step", "1e-4"},
+                                   {"Time/End time", "0.01"},
+                                   {"Bodies/Body 0/Rigid", "true"},
+                                   {"Solver/Reproducible sums", "true"},
+                                   {"Checkpoint/Interval", interval},
+                                   {"Output/Directory", directory},
+                                   {"Output/Interval", "0"},
+                                   {"Output/Progress", "false"},
+                                   {"Output/Timer summary", "false"}},
+                                  prm,
+                                  parameters);
+    };
+    mpmcd::Statistics one;
+    {
+      ParameterHandler       prm;
+      mpmcd::Parameters<dim> parameters;
+      read("run_one", "0", prm, parameters);
+      mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
+      sim.run();
+      one = sim.get_statistics();
+    }
+    {
+      ParameterHandler       prm;
+      mpmcd::Parameters<dim> parameters;
+      read("run_two", "50", prm, parameters);
+      mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
+      sim.run_steps(50);
+    }
+    ParameterHandler       prm;
+    mpmcd::Parameters<dim> parameters;
+    read("run_two", "50", prm, parameters);
+    mpmcd::Simulator<dim> sim(parameters, prm, MPI_COMM_WORLD);
+    sim.resume("run_two");
+    sim.run();
+    const mpmcd::Statistics &two = sim.get_statistics();
+    std::cerr << "restart: " << one.n_rows() << " and " << two.n_rows()
+              << " rows" << std::endl;
+    mpmcd_tests::check("  100 steps, the same bits as the run in one piece",
+                       one.n_rows() == 101 &&
+                         mpmcd_tests::identical_statistics(one, two));
+  }
+
+
   void
   test_collision()
   {
@@ -308,5 +366,6 @@ main(int argc, char *argv[])
   mpmcd_tests::Log                 log;
   test_free_flight();
   test_rolling();
+  test_restart();
   test_collision();
 }
