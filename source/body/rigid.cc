@@ -364,6 +364,11 @@ namespace mpmcd
       {
         const RigidBodyState<dim> &state = bodies[b].rigid_state;
         const double               m     = state.mass;
+        // 3D: I^-1 once a body, not once a pair of contact directions.
+        Tensor<2, RigidBodyState<dim>::n_rotations> inverse_inertia;
+        if constexpr (dim == 3)
+          if (!on_body[b].empty())
+            inverse_inertia = invert(state.inertia);
         for (const auto &[c, s, r] : on_body[b])
           for (const auto &[c2, s2, r2] : on_body[b])
             for (unsigned int i = 0; i < dim; ++i)
@@ -380,7 +385,7 @@ namespace mpmcd
                   if constexpr (dim == 2)
                     turning = M[0] * M2[0] / state.inertia[0][0];
                   else
-                    turning = M * inertia_solve(state, M2);
+                    turning = M * (inverse_inertia * M2);
                   W(dim * c + i, dim * c2 + i2) +=
                     s * s2 * ((d * d2) / m + turning);
                 }
